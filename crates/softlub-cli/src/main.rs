@@ -1,0 +1,3 @@
+fn main() {
+    println!("softlub {}", env!("CARGO_PKG_VERSION"));
+}

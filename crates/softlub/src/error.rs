@@ -1,0 +1,75 @@
+//! The one error type of the crate.
+//!
+//! Errors are for bad input and for solver failures that carry numbers. Why a
+//! run *stopped* (end time, singularity, contact, lift-off) is not an error:
+//! see [`crate::solve::StopReason`].
+
+/// Errors returned by softlub.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A parameter or initial value is outside its allowed range.
+    #[error("invalid {field} = {value}: allowed range is {allowed}")]
+    InvalidParameter {
+        /// Name of the field, as written in configs (`xi`, `delta0`, ...).
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// Human-readable allowed range, e.g. `(0, 1)`.
+        allowed: &'static str,
+    },
+    /// Two inputs that cannot be given together, or an input that needs another.
+    #[error("inconsistent input: {0}")]
+    Inconsistent(String),
+    /// The integrator could not continue: step size fell below round-off.
+    #[error("step size too small at t = {t} (h = {h})")]
+    StepSizeTooSmall {
+        /// Time reached.
+        t: f64,
+        /// Last attempted step.
+        h: f64,
+    },
+    /// The integrator exceeded the allowed number of steps.
+    #[error("maximum number of steps ({max_steps}) reached at t = {t}")]
+    TooManySteps {
+        /// Time reached.
+        t: f64,
+        /// The limit.
+        max_steps: usize,
+    },
+}
+
+/// Result alias with [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Check that `value` is finite, else an [`Error::InvalidParameter`].
+pub(crate) fn finite(field: &'static str, value: f64, allowed: &'static str) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            field,
+            value,
+            allowed,
+        })
+    }
+}
+
+/// Check `pred(value)` (and finiteness), else an [`Error::InvalidParameter`].
+pub(crate) fn check(
+    field: &'static str,
+    value: f64,
+    allowed: &'static str,
+    pred: impl Fn(f64) -> bool,
+) -> Result<f64> {
+    finite(field, value, allowed)?;
+    if pred(value) {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            field,
+            value,
+            allowed,
+        })
+    }
+}

@@ -1,0 +1,15 @@
+//! Integrators and the run driver.
+//!
+//! A problem ([`crate::model`]) is a value; the integrator ([`dop853`]) is a
+//! separate thing; the driver ([`run`]) runs the loop, samples the output,
+//! watches the events and returns a [`Trajectory`] whose [`Stop`] says why it
+//! ended.
+
+pub mod options;
+pub mod outcome;
+
+pub use options::{Output, SolveOptions};
+pub use outcome::{
+    Block, Diagnostics, ModelKind, Sample, SingularKind, Stats, Stop, StopReason, Trajectory,
+    Warning,
+};

@@ -1,0 +1,86 @@
+//! Solver options.
+
+use crate::error::{check, Error, Result};
+
+/// Which times to sample the trajectory at.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Output {
+    /// `n` equally spaced times from 0 to `t_end` inclusive (default `n = 1001`).
+    Uniform(usize),
+    /// These times (increasing, within `[0, t_end]`).
+    Times(Vec<f64>),
+    /// Only the initial state and the stop (fastest; used by sweeps).
+    EndsOnly,
+}
+
+/// Options of a run. Every field has a documented default ([`SolveOptions::default`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveOptions {
+    /// End time. Default 50.
+    pub t_end: f64,
+    /// Relative tolerance. Default 1e-10.
+    pub rtol: f64,
+    /// Absolute tolerance. Default 1e-12.
+    pub atol: f64,
+    /// Output sampling. Default `Uniform(1001)`.
+    pub output: Output,
+    /// Contact is reported when `Delta` falls to this floor. Default 0.
+    pub contact_floor: f64,
+    /// A singular height counts as reached when `|Delta - Delta_c| / Delta_c`
+    /// falls below this. Default 1e-11.
+    pub singular_rtol: f64,
+    /// Maximum number of accepted steps. Default 10^7.
+    pub max_steps: usize,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self {
+            t_end: 50.0,
+            rtol: 1e-10,
+            atol: 1e-12,
+            output: Output::Uniform(1001),
+            contact_floor: 0.0,
+            singular_rtol: 1e-11,
+            max_steps: 10_000_000,
+        }
+    }
+}
+
+impl SolveOptions {
+    /// Validate every field.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the field: `t_end <= 0`, `rtol` outside
+    /// `[1e-14, 1)`, `atol <= 0`, `contact_floor < 0`, sampling times outside
+    /// `[0, t_end]` or not increasing.
+    pub fn validate(&self) -> Result<()> {
+        check("t_end", self.t_end, "(0, inf)", |t| t > 0.0)?;
+        check("rtol", self.rtol, "[1e-14, 1)", |r| (1e-14..1.0).contains(&r))?;
+        check("atol", self.atol, "(0, inf)", |a| a > 0.0)?;
+        check("contact_floor", self.contact_floor, "[0, inf)", |f| f >= 0.0)?;
+        check("singular_rtol", self.singular_rtol, "(0, 1e-3]", |s| {
+            s > 0.0 && s <= 1e-3
+        })?;
+        match &self.output {
+            Output::Uniform(n) if *n < 2 => {
+                return Err(Error::InvalidParameter {
+                    field: "samples",
+                    value: *n as f64,
+                    allowed: "[2, inf)",
+                })
+            }
+            Output::Times(ts) => {
+                let mut prev = f64::NEG_INFINITY;
+                for &t in ts {
+                    check("output time", t, "[0, t_end], increasing", |t| {
+                        t >= 0.0 && t <= self.t_end && t > prev
+                    })?;
+                    prev = t;
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+}

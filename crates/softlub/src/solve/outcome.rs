@@ -1,0 +1,167 @@
+//! What a run returns: sampled trajectory, why it stopped, diagnostics, warnings.
+//!
+//! Why a run stopped is data ([`StopReason`]), never an error and never NaN.
+
+use crate::params::{InitialState, Params, State};
+use serde::Serialize;
+
+/// Which model produced a trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelKind {
+    /// The paper's first-order-in-kappa equations, Eq. (tdirect).
+    Asymptotic,
+    /// The rigid-wall (kappa = 0) equations of Appendix A.
+    Rigid,
+    /// The full thin-film model (no expansion in kappa), physics notes §4.
+    Full,
+}
+
+impl ModelKind {
+    /// Name used on the command line and in JSON.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ModelKind::Asymptotic => "asymptotic",
+            ModelKind::Rigid => "rigid",
+            ModelKind::Full => "full",
+        }
+    }
+}
+
+/// Which block of the mass matrix became singular (physics notes §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Block {
+    /// `m_z = 1 - (15/8) kappa xi / Delta^(7/2) = 0`, at `Delta_c1`.
+    Normal,
+    /// `1 - 3a = 0` with `a = kappa eps xi / (12 Delta^(5/2))`.
+    Tangential,
+}
+
+/// How a singular height was reached (physics notes §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SingularKind {
+    /// The force on the block pushes *into* the singular height on arrival:
+    /// the acceleration and velocity diverge (Fig. 4, Fig. 5 slow).
+    Crash,
+    /// The force pushes *away* (or vanishes): the cylinder was slaved to the
+    /// quasi-equilibrium sliding branch and reached the singular height gently
+    /// when that branch drifted through it (Fig. 5 fast).
+    WhileSliding,
+}
+
+/// Why a run stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "reason", rename_all = "snake_case")]
+pub enum StopReason {
+    /// The requested end time was reached.
+    EndTime,
+    /// A zero of det M was reached (only the asymptotic model has one).
+    Singularity {
+        /// Which block.
+        block: Block,
+        /// The singular height `Delta` (from det M).
+        height: f64,
+        /// Crash or capture while sliding.
+        kind: SingularKind,
+    },
+    /// The gap reached the contact floor (0 unless the user set one).
+    Contact {
+        /// The floor that was reached.
+        floor: f64,
+    },
+    /// `Delta > 1/epsilon`: the lubrication approximation no longer holds.
+    LubricationLost {
+        /// The threshold `1/epsilon`.
+        threshold: f64,
+    },
+}
+
+impl StopReason {
+    /// `end_time`, `singularity`, `contact` or `lubrication_lost`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            StopReason::EndTime => "end_time",
+            StopReason::Singularity { .. } => "singularity",
+            StopReason::Contact { .. } => "contact",
+            StopReason::LubricationLost { .. } => "lubrication_lost",
+        }
+    }
+}
+
+/// The stop: when, why, and the (finite) state there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Stop {
+    /// Time of the stop.
+    pub t: f64,
+    /// Why.
+    pub reason: StopReason,
+    /// State at the stop (always finite).
+    pub state: State,
+}
+
+/// Running validity diagnostics (physics notes §3).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Diagnostics {
+    /// Effective normal mass `m_z = 1 - (15/8) kappa xi / Delta^(7/2)`.
+    pub m_z: f64,
+    /// `1 - 3a`, the determinant of the tangential block.
+    pub one_minus_3a: f64,
+    /// Deflection-to-gap ratio `kappa * max_X |P0(X, T)| / Delta`.
+    pub deflection_ratio: f64,
+}
+
+/// One output sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Time.
+    pub t: f64,
+    /// State.
+    pub state: State,
+    /// Diagnostics at this state.
+    pub diag: Diagnostics,
+}
+
+/// Solver statistics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps (error too large or stage outside the domain).
+    pub rejected: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: usize,
+    /// Jacobian evaluations (implicit solvers only).
+    pub jac_evals: usize,
+}
+
+/// A warning that the run left the theory's validity, with when it first happened.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Warning {
+    /// Short machine-readable code (`negative_mass`, `large_deflection`, ...).
+    pub code: &'static str,
+    /// First time the condition held.
+    pub t: f64,
+    /// Human-readable message with the numbers.
+    pub message: String,
+}
+
+/// A complete run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Trajectory {
+    /// Model used.
+    pub model: ModelKind,
+    /// Parameters.
+    pub params: Params,
+    /// Initial state.
+    pub initial: InitialState,
+    /// Samples at the requested times up to the stop, then the stop itself.
+    pub samples: Vec<Sample>,
+    /// Why and when it stopped.
+    pub stop: Stop,
+    /// Validity warnings raised along the way.
+    pub warnings: Vec<Warning>,
+    /// Solver statistics.
+    pub stats: Stats,
+}
