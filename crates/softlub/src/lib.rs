@@ -5,8 +5,11 @@
 //! Salez & Mahadevan, J. Fluid Mech. 779, 181–196 (2015).
 #![warn(missing_docs)]
 
+pub mod closed_form;
 pub mod error;
+pub mod model;
 pub mod params;
+pub mod pressure;
 
 pub use error::{Error, Result};
 pub use params::{Case, InitialState, Params, Preset, State};

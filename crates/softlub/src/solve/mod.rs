@@ -13,3 +13,9 @@ pub use outcome::{
     Block, Diagnostics, ModelKind, Sample, SingularKind, Stats, Stop, StopReason, Trajectory,
     Warning,
 };
+
+pub mod dop853;
+mod dop853_tableau;
+mod run;
+
+pub use run::{run, Run, Shape, DEFLECTION_WARN};

@@ -29,7 +29,7 @@ pub struct SolveOptions {
     /// A singular height counts as reached when `|Delta - Delta_c| / Delta_c`
     /// falls below this. Default 1e-11.
     pub singular_rtol: f64,
-    /// Maximum number of accepted steps. Default 10^7.
+    /// Maximum number of accepted steps. Default 2 x 10^6.
     pub max_steps: usize,
 }
 
@@ -42,7 +42,7 @@ impl Default for SolveOptions {
             output: Output::Uniform(1001),
             contact_floor: 0.0,
             singular_rtol: 1e-11,
-            max_steps: 10_000_000,
+            max_steps: 2_000_000,
         }
     }
 }

@@ -15,6 +15,8 @@ pub enum ModelKind {
     Rigid,
     /// The full thin-film model (no expansion in kappa), physics notes §4.
     Full,
+    /// (tdirect) with order reduction of the acceleration terms (physics notes §4).
+    OrderReduced,
 }
 
 impl ModelKind {
@@ -24,6 +26,7 @@ impl ModelKind {
             ModelKind::Asymptotic => "asymptotic",
             ModelKind::Rigid => "rigid",
             ModelKind::Full => "full",
+            ModelKind::OrderReduced => "order_reduced",
         }
     }
 }

@@ -1,0 +1,271 @@
+//! Every closed-form result of the paper, and the true singular heights.
+//!
+//! All functions take validated [`Params`]; none returns NaN: where a formula
+//! does not apply (e.g. a horizontal wall has no terminal sliding state) the
+//! result is `None`.
+
+use crate::model::SingularHeight;
+use crate::params::Params;
+use crate::solve::Block;
+use serde::Serialize;
+
+/// Sliding height for sliding speed `u`, Eq. (splan):
+/// `Delta_eq = 2^(-4/7) (kappa xi u^2 / cos(alpha))^(2/7)`.
+///
+/// `None` for a vertical wall (cos alpha = 0) or a rigid wall (kappa = 0).
+pub fn delta_eq(p: &Params, u: f64) -> Option<f64> {
+    let c = p.alpha().cos();
+    if c <= 1e-15 || p.kappa() == 0.0 || !u.is_finite() {
+        return None;
+    }
+    Some(2f64.powf(-4.0 / 7.0) * (p.kappa() * p.xi() * u * u / c).powf(2.0 / 7.0))
+}
+
+/// Threshold sliding speed of the sedimentation–sliding transition, Eq. (tresh):
+/// `U_c = sqrt(15/2) sqrt(cos(alpha))`.
+pub fn u_c(p: &Params) -> f64 {
+    (7.5f64).sqrt() * p.alpha().cos().max(0.0).sqrt()
+}
+
+/// Terminal sliding speed, Eq. (ssv):
+/// `U_inf = 3^(7/5) / 2^(5/2) kappa^(1/5) sin^(7/5)(alpha) / (xi^(6/5) eps^(7/10) cos^(1/5)(alpha))`.
+///
+/// `None` when there is no steady sliding state (alpha = 0, alpha = pi/2, or kappa = 0).
+pub fn u_inf(p: &Params) -> Option<f64> {
+    let (s, c) = p.alpha().sin_cos();
+    if s <= 0.0 || c <= 1e-15 || p.kappa() == 0.0 {
+        return None;
+    }
+    Some(
+        3f64.powf(1.4) / 2f64.powf(2.5) * p.kappa().powf(0.2) * s.powf(1.4)
+            / (p.xi().powf(1.2) * p.epsilon().powf(0.7) * c.powf(0.2)),
+    )
+}
+
+/// Terminal sliding height, Eq. (ssh):
+/// `Delta_inf = 3^(4/5)/4 kappa^(2/5) sin^(4/5)(alpha) / (xi^(2/5) eps^(2/5) cos^(2/5)(alpha))`.
+pub fn delta_inf(p: &Params) -> Option<f64> {
+    let (s, c) = p.alpha().sin_cos();
+    if s <= 0.0 || c <= 1e-15 || p.kappa() == 0.0 {
+        return None;
+    }
+    Some(
+        3f64.powf(0.8) / 4.0 * p.kappa().powf(0.4) * s.powf(0.8)
+            / (p.xi().powf(0.4) * p.epsilon().powf(0.4) * c.powf(0.4)),
+    )
+}
+
+/// Upper bound on `U_inf` for the lubrication approximation to hold
+/// (section IV B): `sqrt(cos(alpha) / (kappa xi eps^(7/2)))`.
+pub fn u_inf_lubrication_bound(p: &Params) -> Option<f64> {
+    if p.kappa() == 0.0 {
+        return None;
+    }
+    Some((p.alpha().cos() / (p.kappa() * p.xi() * p.epsilon().powf(3.5))).sqrt())
+}
+
+/// The zeros of det M = m_z (1 - 3a) (physics notes §2), highest first:
+/// normal block `Delta_c1 = (15 kappa xi / 8)^(2/7)`, tangential block
+/// `Delta_t = (kappa eps xi / 4)^(2/5)`. Empty for kappa = 0.
+pub fn singular_heights(p: &Params) -> Vec<SingularHeight> {
+    if p.kappa() == 0.0 {
+        return Vec::new();
+    }
+    let mut v = vec![
+        SingularHeight {
+            block: Block::Normal,
+            height: (15.0 * p.kappa() * p.xi() / 8.0).powf(2.0 / 7.0),
+        },
+        SingularHeight {
+            block: Block::Tangential,
+            height: (p.kappa() * p.epsilon() * p.xi() / 4.0).powf(0.4),
+        },
+    ];
+    v.sort_by(|a, b| b.height.total_cmp(&a.height));
+    v
+}
+
+/// The paper's critical heights, Eq. (crit). `Delta_c1` is a zero of det M;
+/// `Delta_c2` and `Delta_c3` are the zeros of the tangential block's diagonal
+/// entries (a = 1 and 2a = 1), not of its determinant (physics notes §2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PaperCriticalHeights {
+    /// `(15 kappa xi / 8)^(2/7)`.
+    pub delta_c1: f64,
+    /// `(eps kappa xi / 12)^(2/5)`.
+    pub delta_c2: f64,
+    /// `(eps kappa xi / 6)^(2/5)`.
+    pub delta_c3: f64,
+}
+
+/// Eq. (crit) as printed.
+pub fn paper_critical_heights(p: &Params) -> PaperCriticalHeights {
+    let (k, xi, e) = (p.kappa(), p.xi(), p.epsilon());
+    PaperCriticalHeights {
+        delta_c1: (15.0 * k * xi / 8.0).powf(2.0 / 7.0),
+        delta_c2: (e * k * xi / 12.0).powf(0.4),
+        delta_c3: (e * k * xi / 6.0).powf(0.4),
+    }
+}
+
+/// Decay time of the oscillations about the sliding height (section IV A):
+/// `Delta_eq^(3/2) / xi`.
+pub fn decay_time(p: &Params, delta_eq: f64) -> f64 {
+    delta_eq.powf(1.5) / p.xi()
+}
+
+/// Period of the oscillations about the sliding height.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OscillationPeriod {
+    /// The scaling estimate of section II, frequency `sqrt(cos(alpha)/Delta_eq)`
+    /// in the paper's time unit: `2 pi sqrt(Delta_eq / cos(alpha))`.
+    pub scaling: f64,
+    /// Linearisation of the normal equation of (tdirect) about `Delta_eq` at
+    /// fixed sliding speed: stiffness `7 cos(alpha) / (2 Delta_eq)`, mass
+    /// `m_z(Delta_eq)`, damping `xi / Delta_eq^(3/2)`. `None` when that mode is
+    /// overdamped or the effective mass is not positive.
+    pub linear: Option<f64>,
+}
+
+/// Oscillation period estimates at sliding height `delta_eq`.
+pub fn oscillation_period(p: &Params, delta_eq: f64) -> OscillationPeriod {
+    let c = p.alpha().cos();
+    let scaling = 2.0 * std::f64::consts::PI * (delta_eq / c).sqrt();
+    let mz = crate::model::asymptotic_m_z(p, delta_eq);
+    let linear = if mz > 0.0 {
+        let w0sq = 7.0 * c / (2.0 * delta_eq * mz);
+        let gamma = p.xi() / (2.0 * mz * delta_eq.powf(1.5));
+        let wsq = w0sq - gamma * gamma;
+        (wsq > 0.0).then(|| 2.0 * std::f64::consts::PI / wsq.sqrt())
+    } else {
+        None
+    };
+    OscillationPeriod { scaling, linear }
+}
+
+/// All closed forms for one parameter set and sliding speed, for reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Predictions {
+    /// Eq. (splan) at the given sliding speed.
+    pub delta_eq: Option<f64>,
+    /// The sliding speed used for `delta_eq`.
+    pub sliding_speed: f64,
+    /// Eq. (tresh).
+    pub u_c: f64,
+    /// Eq. (ssv).
+    pub u_inf: Option<f64>,
+    /// Eq. (ssh).
+    pub delta_inf: Option<f64>,
+    /// `Delta_eq^(3/2)/xi` (section IV A).
+    pub decay_time: Option<f64>,
+    /// Oscillation period estimates at `delta_eq`.
+    pub oscillation_period: Option<OscillationPeriod>,
+    /// Zeros of det M.
+    pub singular_heights: Vec<SingularHeight>,
+    /// Eq. (crit) as printed.
+    pub paper_critical_heights: PaperCriticalHeights,
+    /// Section IV B bound on `U_inf` for lubrication to hold.
+    pub u_inf_lubrication_bound: Option<f64>,
+}
+
+impl Predictions {
+    /// Evaluate every closed form; `sliding_speed` is used for Eq. (splan).
+    pub fn new(p: &Params, sliding_speed: f64) -> Self {
+        let de = delta_eq(p, sliding_speed);
+        Self {
+            delta_eq: de,
+            sliding_speed,
+            u_c: u_c(p),
+            u_inf: u_inf(p),
+            delta_inf: delta_inf(p),
+            decay_time: de.map(|d| decay_time(p, d)),
+            oscillation_period: de.map(|d| oscillation_period(p, d)),
+            singular_heights: singular_heights(p),
+            paper_critical_heights: paper_critical_heights(p),
+            u_inf_lubrication_bound: u_inf_lubrication_bound(p),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Preset;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs()
+    }
+
+    /// Fig. 2: Delta_eq ≈ 0.74 (text after Eq. splan) and decay time ≈ 6.4.
+    #[test]
+    fn fig2_sliding_height_and_decay_time() {
+        let c = Preset::Fig2.case();
+        let de = delta_eq(&c.params, 10.0).unwrap();
+        // Printed to 2 digits: 0.74 within half a unit of the last digit.
+        assert!((de - 0.74).abs() < 0.005, "{de}");
+        // Independent evaluation: 2^(-4/7) * (0.1*0.1*100/cos(pi/4))^(2/7).
+        let hand = 2f64.powf(-4.0 / 7.0) * (1.0 / std::f64::consts::FRAC_1_SQRT_2).powf(2.0 / 7.0);
+        assert!(rel(de, hand) < 1e-14);
+        let tau = decay_time(&c.params, de);
+        assert!((tau - 6.4).abs() < 0.05, "{tau}");
+    }
+
+    /// Fig. 5 and Fig. 7 captions: U_c ≈ 2.30, U_inf ≈ 1.72, Delta_inf ≈ 0.524.
+    #[test]
+    fn fig7_terminal_state_and_threshold() {
+        let p = Preset::Fig7.case().params;
+        assert!((u_c(&p) - 2.30).abs() < 0.005, "{}", u_c(&p));
+        assert!((u_inf(&p).unwrap() - 1.72).abs() < 0.005);
+        assert!((delta_inf(&p).unwrap() - 0.524).abs() < 0.0005);
+    }
+
+    /// (Delta_inf, U_inf) satisfy both balances they were derived from:
+    /// Eq. (splan) at U_inf, and tangential damping = gravity.
+    #[test]
+    fn terminal_state_is_consistent_with_its_derivation() {
+        let p = Params::new(0.6, 0.7, 0.03, 0.05).unwrap();
+        let (u, d) = (u_inf(&p).unwrap(), delta_inf(&p).unwrap());
+        assert!(rel(delta_eq(&p, u).unwrap(), d) < 1e-12);
+        let lhs = 2.0 * p.epsilon() * p.xi() / 3.0 * u / d.sqrt();
+        assert!(rel(lhs, (p.epsilon() / 2.0).sqrt() * p.alpha().sin()) < 1e-12);
+    }
+
+    /// The singular heights are zeros of m_z and 1 - 3a; the paper's c2, c3 are not.
+    #[test]
+    fn singular_heights_are_zeros_of_det_m() {
+        let p = Preset::Fig3.case().params;
+        let h = singular_heights(&p);
+        let m = crate::model::Asymptotic::new(p);
+        for s in &h {
+            let v = match s.block {
+                Block::Normal => m.m_z(s.height),
+                Block::Tangential => 1.0 - 3.0 * m.a(s.height),
+            };
+            assert!(v.abs() < 1e-12, "{s:?} {v}");
+        }
+        let pc = paper_critical_heights(&p);
+        assert!((pc.delta_c1 - h[0].height).abs() < 1e-15);
+        // Fig. 3: Delta_c1 = 1.875^(2/7) ≈ 1.197 > 1 (physics notes §2).
+        assert!((pc.delta_c1 - 1.875f64.powf(2.0 / 7.0)).abs() < 1e-14);
+        assert!(pc.delta_c1 > 1.19 && pc.delta_c1 < 1.2);
+        for d in [pc.delta_c2, pc.delta_c3] {
+            assert!((1.0 - 3.0 * m.a(d)).abs() > 0.5);
+        }
+    }
+
+    /// U_c is where Delta_eq(U_c) = Delta_c1 at any xi, kappa (the paper's derivation).
+    #[test]
+    fn threshold_balances_sliding_and_singular_heights() {
+        let p = Params::new(0.9, 0.4, 0.2, 0.1).unwrap();
+        let dc1 = paper_critical_heights(&p).delta_c1;
+        assert!(rel(delta_eq(&p, u_c(&p)).unwrap(), dc1) < 1e-12);
+    }
+
+    #[test]
+    fn no_terminal_state_on_horizontal_or_rigid_walls() {
+        let p = Preset::Fig3.case().params;
+        assert!(u_inf(&p).is_none() && delta_inf(&p).is_none());
+        let r = Preset::Fig4Rigid.case().params;
+        assert!(delta_eq(&r, 1.0).is_none() && singular_heights(&r).is_empty());
+    }
+}

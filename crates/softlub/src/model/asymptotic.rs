@@ -1,0 +1,142 @@
+use super::{rigid_forcing, Model, SingularHeight};
+use crate::params::Params;
+use crate::solve::ModelKind;
+
+/// The paper's equations of motion to first order in kappa, Eq. (tdirect),
+/// with the mass matrix (physics notes §2)
+///
+/// ```text
+/// M = | m_z   0      0      |     m_z = 1 - (15/8) kappa xi / Delta^(7/2)
+///     | 0     1 - a  a      |     a   = kappa eps xi / (12 Delta^(5/2))
+///     | 0     2a     1 - 2a |     det M = m_z (1 - 3a)
+/// ```
+///
+/// solved in closed form. The forcing is
+///
+/// ```text
+/// f_z     = -xi D'/D^(3/2) - (kappa xi/4) [21 D'^2/D^(9/2) - (Th' - X')^2/D^(7/2)] - cos(alpha)
+/// f_x     = -(2 eps xi/3) X'/sqrt(D) - (kappa eps xi/6) [(19/4) D' X' - D' Th']/D^(7/2) + sqrt(eps/2) sin(alpha)
+/// f_theta = -(4 eps xi/3) Th'/sqrt(D) - (kappa eps xi/3) [(19/4) D' Th' - D' X']/D^(7/2)
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Asymptotic {
+    params: Params,
+    trig: (f64, f64),
+}
+
+impl Asymptotic {
+    /// The asymptotic model for these parameters.
+    pub fn new(params: Params) -> Self {
+        Self {
+            params,
+            trig: params.alpha().sin_cos(),
+        }
+    }
+
+    /// Effective normal mass `m_z(Delta) = 1 - (15/8) kappa xi / Delta^(7/2)`.
+    pub fn m_z(&self, delta: f64) -> f64 {
+        m_z(&self.params, delta)
+    }
+
+    /// `a(Delta) = kappa eps xi / (12 Delta^(5/2))` of the tangential block.
+    pub fn a(&self, delta: f64) -> f64 {
+        a_coef(&self.params, delta)
+    }
+}
+
+/// `m_z = 1 - (15/8) kappa xi / Delta^(7/2)` (physics notes §2).
+pub(crate) fn m_z(p: &Params, delta: f64) -> f64 {
+    1.0 - 15.0 / 8.0 * p.kappa() * p.xi() / (delta.powi(3) * delta.sqrt())
+}
+
+/// `a = kappa eps xi / (12 Delta^(5/2))` (physics notes §2).
+pub(crate) fn a_coef(p: &Params, delta: f64) -> f64 {
+    p.kappa() * p.epsilon() * p.xi() / (12.0 * delta * delta * delta.sqrt())
+}
+
+impl Model for Asymptotic {
+    fn kind(&self) -> ModelKind {
+        ModelKind::Asymptotic
+    }
+    fn params(&self) -> &Params {
+        &self.params
+    }
+    #[inline]
+    fn forcing(&self, y: &[f64; 6]) -> [f64; 3] {
+        let p = &self.params;
+        let [f_z0, f_x0, f_t0] = rigid_forcing(p, self.trig, y);
+        let (d, dd, xd, td) = (y[0], y[3], y[4], y[5]);
+        let d35 = d.powi(3) * d.sqrt();
+        let (k, xi, eps) = (p.kappa(), p.xi(), p.epsilon());
+        let slip = td - xd;
+        [
+            f_z0 - (k * xi / 4.0) * (21.0 * dd * dd / (d35 * d) - slip * slip / d35),
+            f_x0 - (k * eps * xi / 6.0) * (4.75 * dd * xd - dd * td) / d35,
+            f_t0 - (k * eps * xi / 3.0) * (4.75 * dd * td - dd * xd) / d35,
+        ]
+    }
+    #[inline]
+    fn accelerations(&self, y: &[f64; 6]) -> [f64; 3] {
+        let [f_z, f_x, f_t] = self.forcing(y);
+        let d = y[0];
+        let mz = m_z(&self.params, d);
+        let a = a_coef(&self.params, d);
+        let det_t = 1.0 - 3.0 * a;
+        [
+            f_z / mz,
+            ((1.0 - 2.0 * a) * f_x - a * f_t) / det_t,
+            ((1.0 - a) * f_t - 2.0 * a * f_x) / det_t,
+        ]
+    }
+    fn singular_heights(&self) -> Vec<SingularHeight> {
+        crate::closed_form::singular_heights(&self.params)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed-form inverse agrees with M a = f for the full 3x3 matrix.
+    #[test]
+    fn closed_form_inverse_solves_mass_matrix_system() {
+        let p = Params::new(0.3, 2.0, 0.07, 0.2).unwrap();
+        let m = Asymptotic::new(p);
+        let y = [0.9, 0.0, 0.0, -0.3, 1.7, 0.4];
+        let acc = m.accelerations(&y);
+        let f = m.forcing(&y);
+        let (mz, a) = (m.m_z(y[0]), m.a(y[0]));
+        assert!((mz * acc[0] - f[0]).abs() < 1e-13);
+        assert!(((1.0 - a) * acc[1] + a * acc[2] - f[1]).abs() < 1e-13);
+        assert!((2.0 * a * acc[1] + (1.0 - 2.0 * a) * acc[2] - f[2]).abs() < 1e-13);
+    }
+
+    /// Term by term against the paper's (tdirect) written with accelerations on
+    /// both sides: substituting the computed accelerations gives zero residual.
+    #[test]
+    fn residual_of_tdirect_vanishes() {
+        let p = Params::new(std::f64::consts::FRAC_PI_4, 1.0, 0.1, 0.1).unwrap();
+        let m = Asymptotic::new(p);
+        let (d, dd, xd, td) = (0.8, -0.2, 2.2, 0.3);
+        let y = [d, 1.0, 2.0, dd, xd, td];
+        let [ddd, xdd, tdd] = m.accelerations(&y);
+        let (k, xi, eps, al) = (0.1, 1.0, 0.1, std::f64::consts::FRAC_PI_4);
+        let r1 = ddd + xi * dd / d.powf(1.5)
+            + k * xi / 4.0
+                * (21.0 * dd * dd / d.powf(4.5) - (td - xd).powi(2) / d.powf(3.5)
+                    - 7.5 * ddd / d.powf(3.5))
+            + al.cos();
+        let r2 = xdd + 2.0 * eps * xi / 3.0 * xd / d.sqrt()
+            + k * eps * xi / 6.0
+                * (4.75 * dd * xd / d.powf(3.5) - dd * td / d.powf(3.5)
+                    + 0.5 * (tdd - xdd) / d.powf(2.5))
+            - (eps / 2.0).sqrt() * al.sin();
+        let r3 = tdd + 4.0 * eps * xi / 3.0 * td / d.sqrt()
+            + k * eps * xi / 3.0
+                * (4.75 * dd * td / d.powf(3.5) - dd * xd / d.powf(3.5)
+                    + 0.5 * (xdd - tdd) / d.powf(2.5));
+        for r in [r1, r2, r3] {
+            assert!(r.abs() < 1e-12, "residual {r}");
+        }
+    }
+}

@@ -1,0 +1,402 @@
+//! The run driver: integrates a [`Model`] with [`Dop853`], samples the
+//! output, watches the terminal events and classifies the stop.
+
+use super::dop853::Dop853;
+use super::options::{Output, SolveOptions};
+use super::outcome::{
+    Block, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning,
+};
+use crate::error::{Error, Result};
+use crate::model::{Model, SingularHeight};
+use crate::params::{InitialState, State};
+use crate::pressure::diagnostics;
+use serde::Serialize;
+
+/// Deflection-to-gap ratio above which the asymptotic expansion is doubtful.
+pub const DEFLECTION_WARN: f64 = 0.1;
+
+/// Shape of the trajectory, gathered step by step (cheap; used by sweeps and
+/// figures).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Shape {
+    /// Number of local extrema of `Delta` (sign changes of `Delta'`).
+    pub delta_extrema: usize,
+    /// Smallest `Delta` seen at a step.
+    pub delta_min: f64,
+    /// Largest `Delta` seen at a step.
+    pub delta_max: f64,
+    /// First time `X_G'` changed sign (a reversal), if it did.
+    pub reversal_t: Option<f64>,
+}
+
+/// A trajectory together with its shape summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Run {
+    /// The trajectory.
+    #[serde(flatten)]
+    pub trajectory: Trajectory,
+    /// Shape summary.
+    pub shape: Shape,
+}
+
+/// Integrate `model` from `initial` with `opts`.
+///
+/// Stops at the end time, at a singular height (det M = 0, classified as a
+/// crash or a capture while sliding), at contact (`Delta` reaching the floor)
+/// or when lubrication is lost (`Delta > 1/epsilon`). Never steps across a
+/// singularity; every number returned is finite.
+///
+/// # Errors
+/// Invalid options; an integrator failure away from every singular height
+/// (step-size collapse, too many steps).
+///
+/// # Example
+/// ```
+/// use softlub::{model::Asymptotic, solve::{run, SolveOptions, StopReason}, Preset};
+/// let case = Preset::Fig5Slow.case();
+/// let opts = SolveOptions { t_end: case.t_end, ..Default::default() };
+/// let r = run(&Asymptotic::new(case.params), case.initial, &opts)?;
+/// assert_eq!(r.trajectory.stop.reason.name(), "singularity");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOptions) -> Result<Run> {
+    opts.validate()?;
+    let p = *model.params();
+    let y0 = initial.state().to_array();
+    let lub = 1.0 / p.epsilon();
+    let floor = opts.contact_floor;
+    if y0[0] <= floor {
+        return Err(Error::InvalidParameter {
+            field: "delta0",
+            value: y0[0],
+            allowed: "above the contact floor",
+        });
+    }
+    // The admissible side of each singular height is the side we start on.
+    let sides: Vec<(SingularHeight, f64)> = model
+        .singular_heights()
+        .into_iter()
+        .filter(|s| s.height > 0.0)
+        .map(|s| (s, (y0[0] - s.height).signum()))
+        .collect();
+
+    let times: Vec<f64> = match &opts.output {
+        Output::Uniform(n) => (0..*n)
+            .map(|i| opts.t_end * i as f64 / (*n - 1) as f64)
+            .collect(),
+        Output::Times(ts) => ts.clone(),
+        Output::EndsOnly => vec![0.0],
+    };
+    let mut rec = Recorder::new(&p, opts.t_end);
+    let mut next = 0;
+    let mut samples = Vec::with_capacity(times.len() + 1);
+    let sample = |t: f64, y: &[f64; 6]| {
+        let state = State::from_array(y);
+        Sample {
+            t,
+            state,
+            diag: diagnostics(&p, &state),
+        }
+    };
+    while next < times.len() && times[next] <= 0.0 {
+        samples.push(sample(times[next], &y0));
+        next += 1;
+    }
+
+    let finish = |samples: Vec<Sample>, stop: Stop, rec: Recorder, counters: super::dop853::Counters| {
+        let mut samples = samples;
+        if samples.last().is_none_or(|s| s.t < stop.t) {
+            let y = stop.state.to_array();
+            samples.push(sample(stop.t, &y));
+        }
+        Ok(Run {
+            trajectory: Trajectory {
+                model: model.kind(),
+                params: p,
+                initial,
+                samples,
+                stop,
+                warnings: rec.warnings,
+                stats: Stats {
+                    steps: counters.steps,
+                    rejected: counters.rejected,
+                    rhs_evals: counters.rhs_evals,
+                    jac_evals: 0,
+                },
+            },
+            shape: rec.shape,
+        })
+    };
+
+    // Singular from the start?
+    for (s, side) in &sides {
+        if *side == 0.0 {
+            let stop = singular_stop(model, 0.0, &y0, s);
+            return finish(samples, stop, rec, Default::default());
+        }
+    }
+
+    let mut rhs = |_t: f64, y: &[f64; 6], dy: &mut [f64; 6]| {
+        let d = y[0];
+        if !(d > floor) || sides.iter().any(|(s, side)| side * (d - s.height) <= 0.0) {
+            return false;
+        }
+        model.derivative(y, dy);
+        true
+    };
+    let mut ode = Dop853::new(&mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
+    rec.observe(0.0, &y0);
+    let contact_tol = (floor * opts.singular_rtol).max(1e-12);
+
+    loop {
+        if ode.counters.steps >= opts.max_steps {
+            return Err(Error::TooManySteps {
+                t: ode.t(),
+                max_steps: opts.max_steps,
+            });
+        }
+        if let Err(e) = ode.step(&mut rhs, opts.t_end, f64::INFINITY) {
+            // A step-size collapse next to a singular height or the floor is
+            // that event, reached to round-off.
+            let y = *ode.y();
+            let t = ode.t();
+            if let Some((s, _)) = sides
+                .iter()
+                .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < 1e-6)
+            {
+                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
+            }
+            if y[0] - floor < 1e-6 * floor.max(1e-3) {
+                let stop = Stop {
+                    t,
+                    reason: StopReason::Contact { floor },
+                    state: State::from_array(&y),
+                };
+                return finish(samples, stop, rec, ode.counters);
+            }
+            return Err(e);
+        }
+        let (t, y) = (ode.t(), *ode.y());
+
+        // Lubrication lost: locate Delta = 1/eps on the dense output.
+        if y[0] > lub {
+            ode.prepare_dense(&mut rhs);
+            let tc = bisect(ode.t_old(), t, |s| ode.interpolate(s)[0] - lub);
+            let yc = ode.interpolate(tc);
+            emit(&mut samples, &times, &mut next, tc, |s| sample(s, &ode.interpolate(s)));
+            let stop = Stop {
+                t: tc,
+                reason: StopReason::LubricationLost { threshold: lub },
+                state: State::from_array(&yc),
+            };
+            return finish(samples, stop, rec, ode.counters);
+        }
+        let needs_dense = (next < times.len() && times[next] <= t)
+            || rec.reversal_pending(&y);
+        if needs_dense {
+            ode.prepare_dense(&mut rhs);
+            emit(&mut samples, &times, &mut next, t, |s| sample(s, &ode.interpolate(s)));
+            if rec.reversal_pending(&y) {
+                let tr = bisect(ode.t_old(), t, |s| ode.interpolate(s)[4] * rec.x_dot_sign);
+                rec.shape.reversal_t = Some(tr);
+            }
+        }
+        rec.observe(t, &y);
+
+        if let Some((s, _)) = sides
+            .iter()
+            .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < opts.singular_rtol)
+        {
+            return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
+        }
+        if y[0] - floor < contact_tol {
+            let stop = Stop {
+                t,
+                reason: StopReason::Contact { floor },
+                state: State::from_array(&y),
+            };
+            return finish(samples, stop, rec, ode.counters);
+        }
+        if t >= opts.t_end {
+            let stop = Stop {
+                t,
+                reason: StopReason::EndTime,
+                state: State::from_array(&y),
+            };
+            return finish(samples, stop, rec, ode.counters);
+        }
+    }
+}
+
+/// Push the samples due up to `t_max`.
+fn emit(
+    samples: &mut Vec<Sample>,
+    times: &[f64],
+    next: &mut usize,
+    t_max: f64,
+    at: impl Fn(f64) -> Sample,
+) {
+    while *next < times.len() && times[*next] <= t_max {
+        samples.push(at(times[*next]));
+        *next += 1;
+    }
+}
+
+/// Root of `g` in `[a, b]` where `g(a)` and `g(b)` differ in sign (or `b`).
+fn bisect(mut a: f64, mut b: f64, g: impl Fn(f64) -> f64) -> f64 {
+    let ga = g(a);
+    if ga.signum() == g(b).signum() {
+        return b;
+    }
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if m <= a || m >= b {
+            break;
+        }
+        if g(m).signum() == ga.signum() {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// Build the stop at a singular height and classify it (physics notes §2).
+///
+/// Normal block: on arrival `m_z -> 0` and `Delta'' = f_z / m_z`. The cylinder
+/// falls *into* the singular height when `Delta''` points at it, which on
+/// either side of `Delta_c1` means `f_z < 0`: a crash, with `|Delta'|`
+/// diverging. When `f_z >= 0` the diverging acceleration brakes the approach
+/// and slaves the cylinder to the quasi-equilibrium branch `f_z = 0`: it
+/// arrives while sliding. Because on that branch `f_z` is only approximately
+/// zero, the comparison is made against the size of the forces involved.
+///
+/// Tangential block: `[X_G'', Theta'']` diverges along the null vector
+/// `(1, -2)` with amplitude `(f_x - f_theta)/3 / (1 - 3a)`; it is a crash
+/// unless that amplitude vanishes.
+fn singular_stop<M: Model + ?Sized>(model: &M, t: f64, y: &[f64; 6], s: &SingularHeight) -> Stop {
+    let f = model.forcing(y);
+    let p = model.params();
+    let kind = match s.block {
+        Block::Normal => {
+            let scale = p.alpha().cos().max(1e-3);
+            if f[0] < -1e-3 * scale {
+                SingularKind::Crash
+            } else {
+                SingularKind::WhileSliding
+            }
+        }
+        Block::Tangential => {
+            let scale = (p.epsilon() / 2.0).sqrt() * p.alpha().sin().max(1e-3);
+            if (f[1] - f[2]).abs() > 1e-3 * scale {
+                SingularKind::Crash
+            } else {
+                SingularKind::WhileSliding
+            }
+        }
+    };
+    Stop {
+        t,
+        reason: StopReason::Singularity {
+            block: s.block,
+            height: s.height,
+            kind,
+        },
+        state: State::from_array(y),
+    }
+}
+
+/// Tracks warnings and the shape summary along accepted steps.
+struct Recorder {
+    params: crate::params::Params,
+    warnings: Vec<Warning>,
+    shape: Shape,
+    prev_dd_sign: f64,
+    x_dot_sign: f64,
+    seen_negative_mass: bool,
+    seen_tangential: bool,
+    seen_deflection: bool,
+}
+
+impl Recorder {
+    fn new(p: &crate::params::Params, _t_end: f64) -> Self {
+        Self {
+            params: *p,
+            warnings: Vec::new(),
+            shape: Shape {
+                delta_min: f64::INFINITY,
+                delta_max: f64::NEG_INFINITY,
+                ..Shape::default()
+            },
+            prev_dd_sign: 0.0,
+            x_dot_sign: 0.0,
+            seen_negative_mass: false,
+            seen_tangential: false,
+            seen_deflection: false,
+        }
+    }
+
+    fn reversal_pending(&self, y: &[f64; 6]) -> bool {
+        self.shape.reversal_t.is_none() && self.x_dot_sign != 0.0 && y[4] * self.x_dot_sign < 0.0
+    }
+
+    fn observe(&mut self, t: f64, y: &[f64; 6]) {
+        let sh = &mut self.shape;
+        sh.delta_min = sh.delta_min.min(y[0]);
+        sh.delta_max = sh.delta_max.max(y[0]);
+        let s = if y[3] > 0.0 {
+            1.0
+        } else if y[3] < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        if s != 0.0 {
+            if self.prev_dd_sign != 0.0 && s != self.prev_dd_sign {
+                sh.delta_extrema += 1;
+            }
+            self.prev_dd_sign = s;
+        }
+        if self.x_dot_sign == 0.0 && y[4] != 0.0 {
+            self.x_dot_sign = y[4].signum();
+        }
+        if self.params.kappa() == 0.0 {
+            return;
+        }
+        let st = State::from_array(y);
+        let dg = diagnostics(&self.params, &st);
+        if !self.seen_negative_mass && dg.m_z < 0.0 {
+            self.seen_negative_mass = true;
+            self.warnings.push(Warning {
+                code: "negative_mass",
+                t,
+                message: format!(
+                    "effective normal mass m_z = {:.4} < 0 at T = {t:.4} (Delta = {:.4} < Delta_c1): \
+                     the asymptotic model is outside its validity (physics notes §2)",
+                    dg.m_z, y[0]
+                ),
+            });
+        }
+        if !self.seen_tangential && dg.one_minus_3a < 0.0 {
+            self.seen_tangential = true;
+            self.warnings.push(Warning {
+                code: "negative_tangential_det",
+                t,
+                message: format!("1 - 3a = {:.4} < 0 at T = {t:.4}", dg.one_minus_3a),
+            });
+        }
+        if !self.seen_deflection && dg.deflection_ratio > DEFLECTION_WARN {
+            self.seen_deflection = true;
+            self.warnings.push(Warning {
+                code: "large_deflection",
+                t,
+                message: format!(
+                    "deflection-to-gap ratio kappa*max|P0|/Delta = {:.3} > {DEFLECTION_WARN} at T = {t:.4}: \
+                     the first-order expansion in kappa is doubtful",
+                    dg.deflection_ratio
+                ),
+            });
+        }
+    }
+}
