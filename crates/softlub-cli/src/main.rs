@@ -1,3 +1,42 @@
-fn main() {
-    println!("softlub {}", env!("CARGO_PKG_VERSION"));
+//! `softlub`: the command-line interface.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+mod cmd_predict;
+mod cmd_run;
+mod io;
+mod setup;
+
+/// Soft-lubrication dynamics of a cylinder near a compliant wall
+/// (Salez & Mahadevan, J. Fluid Mech. 2015).
+#[derive(Parser)]
+#[command(name = "softlub", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Integrate one trajectory and report why it stopped.
+    Run(cmd_run::RunArgs),
+    /// Print every closed-form prediction of the paper for the parameters.
+    Predict(cmd_predict::PredictArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Run(a) => cmd_run::run(a),
+        Command::Predict(a) => cmd_predict::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let msg = format!("{e:#}").replace('\n', " ");
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+    }
 }

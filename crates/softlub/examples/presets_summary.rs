@@ -17,7 +17,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Box::new(OrderReduced::new(c.params)),
         ];
         for m in models {
-            let r = match run(m.as_ref(), c.initial, &opts) { Ok(r) => r, Err(e) => { println!("{:12} {:13} ERROR {e}", p.name(), m.kind().name()); continue; } };
+            let r = match run(m.as_ref(), c.initial, &opts) {
+                Ok(r) => r,
+                Err(e) => {
+                    println!("{:12} {:13} ERROR {e}", p.name(), m.kind().name());
+                    continue;
+                }
+            };
             let t = &r.trajectory;
             let f = m.forcing(&t.stop.state.to_array());
             println!(

@@ -11,6 +11,8 @@
 //! E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential
 //! Equations I*, 2nd ed., section II.10 (code DOP853).
 
+#![allow(clippy::needless_range_loop)] // index loops over small fixed arrays read like the formulas
+
 use super::dop853_tableau::{A, C, D, E3, E5};
 use crate::error::{Error, Result};
 
@@ -68,7 +70,13 @@ impl<const N: usize> Dop853<N> {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] when `y0` is outside the model's domain.
-    pub fn new(rhs: &mut impl OdeRhs<N>, t0: f64, y0: [f64; N], rtol: f64, atol: f64) -> Result<Self> {
+    pub fn new(
+        rhs: &mut impl OdeRhs<N>,
+        t0: f64,
+        y0: [f64; N],
+        rtol: f64,
+        atol: f64,
+    ) -> Result<Self> {
         let mut f = [0.0; N];
         if !rhs.eval(t0, &y0, &mut f) || f.iter().any(|v| !v.is_finite()) {
             return Err(Error::InvalidParameter {
@@ -347,7 +355,8 @@ impl<const N: usize> Dop853<N> {
             let d = &self.dense;
             let v = d[0][i]
                 + x1 * (d[1][i]
-                    + x * (d[2][i] + x1 * (d[3][i] + x * (d[4][i] + x1 * (d[5][i] + x * d[6][i])))));
+                    + x * (d[2][i]
+                        + x1 * (d[3][i] + x * (d[4][i] + x1 * (d[5][i] + x * d[6][i])))));
             self.y_old[i] + x * v
         })
     }

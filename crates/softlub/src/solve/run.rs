@@ -3,9 +3,7 @@
 
 use super::dop853::Dop853;
 use super::options::{Output, SolveOptions};
-use super::outcome::{
-    Block, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning,
-};
+use super::outcome::{Block, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning};
 use crate::error::{Error, Result};
 use crate::model::{Model, SingularHeight};
 use crate::params::{InitialState, State};
@@ -14,6 +12,10 @@ use serde::Serialize;
 
 /// Deflection-to-gap ratio above which the asymptotic expansion is doubtful.
 pub const DEFLECTION_WARN: f64 = 0.1;
+
+/// A step-size collapse within this relative distance of a singular height is
+/// reported as reaching it (the velocities blow up on the way in).
+pub const SINGULAR_COLLAPSE_RTOL: f64 = 0.05;
 
 /// Shape of the trajectory, gathered step by step (cheap; used by sweeps and
 /// figures).
@@ -59,7 +61,11 @@ pub struct Run {
 /// assert_eq!(r.trajectory.stop.reason.name(), "singularity");
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOptions) -> Result<Run> {
+pub fn run<M: Model + ?Sized>(
+    model: &M,
+    initial: InitialState,
+    opts: &SolveOptions,
+) -> Result<Run> {
     opts.validate()?;
     let p = *model.params();
     let y0 = initial.state().to_array();
@@ -87,7 +93,7 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
         Output::Times(ts) => ts.clone(),
         Output::EndsOnly => vec![0.0],
     };
-    let mut rec = Recorder::new(&p, opts.t_end);
+    let mut rec = Recorder::new(&p, model.kind() == crate::solve::ModelKind::Asymptotic);
     let mut next = 0;
     let mut samples = Vec::with_capacity(times.len() + 1);
     let sample = |t: f64, y: &[f64; 6]| {
@@ -103,30 +109,31 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
         next += 1;
     }
 
-    let finish = |samples: Vec<Sample>, stop: Stop, rec: Recorder, counters: super::dop853::Counters| {
-        let mut samples = samples;
-        if samples.last().is_none_or(|s| s.t < stop.t) {
-            let y = stop.state.to_array();
-            samples.push(sample(stop.t, &y));
-        }
-        Ok(Run {
-            trajectory: Trajectory {
-                model: model.kind(),
-                params: p,
-                initial,
-                samples,
-                stop,
-                warnings: rec.warnings,
-                stats: Stats {
-                    steps: counters.steps,
-                    rejected: counters.rejected,
-                    rhs_evals: counters.rhs_evals,
-                    jac_evals: 0,
+    let finish =
+        |samples: Vec<Sample>, stop: Stop, rec: Recorder, counters: super::dop853::Counters| {
+            let mut samples = samples;
+            if samples.last().is_none_or(|s| s.t < stop.t) {
+                let y = stop.state.to_array();
+                samples.push(sample(stop.t, &y));
+            }
+            Ok(Run {
+                trajectory: Trajectory {
+                    model: model.kind(),
+                    params: p,
+                    initial,
+                    samples,
+                    stop,
+                    warnings: rec.warnings,
+                    stats: Stats {
+                        steps: counters.steps,
+                        rejected: counters.rejected,
+                        rhs_evals: counters.rhs_evals,
+                        jac_evals: 0,
+                    },
                 },
-            },
-            shape: rec.shape,
-        })
-    };
+                shape: rec.shape,
+            })
+        };
 
     // Singular from the start?
     for (s, side) in &sides {
@@ -138,7 +145,7 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
 
     let mut rhs = |_t: f64, y: &[f64; 6], dy: &mut [f64; 6]| {
         let d = y[0];
-        if !(d > floor) || sides.iter().any(|(s, side)| side * (d - s.height) <= 0.0) {
+        if d.is_nan() || d <= floor || sides.iter().any(|(s, side)| side * (d - s.height) <= 0.0) {
             return false;
         }
         model.derivative(y, dy);
@@ -157,12 +164,14 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
         }
         if let Err(e) = ode.step(&mut rhs, opts.t_end, f64::INFINITY) {
             // A step-size collapse next to a singular height or the floor is
-            // that event, reached to round-off.
+            // that event: either reached to round-off, or a finite-time
+            // blow-up of the velocities on the way into it (the tangential
+            // block drives |X_G'|, |Theta'| to infinity before Delta_t).
             let y = *ode.y();
             let t = ode.t();
             if let Some((s, _)) = sides
                 .iter()
-                .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < 1e-6)
+                .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < SINGULAR_COLLAPSE_RTOL)
             {
                 return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
             }
@@ -183,7 +192,9 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
             ode.prepare_dense(&mut rhs);
             let tc = bisect(ode.t_old(), t, |s| ode.interpolate(s)[0] - lub);
             let yc = ode.interpolate(tc);
-            emit(&mut samples, &times, &mut next, tc, |s| sample(s, &ode.interpolate(s)));
+            emit(&mut samples, &times, &mut next, tc, |s| {
+                sample(s, &ode.interpolate(s))
+            });
             let stop = Stop {
                 t: tc,
                 reason: StopReason::LubricationLost { threshold: lub },
@@ -191,11 +202,12 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
             };
             return finish(samples, stop, rec, ode.counters);
         }
-        let needs_dense = (next < times.len() && times[next] <= t)
-            || rec.reversal_pending(&y);
+        let needs_dense = (next < times.len() && times[next] <= t) || rec.reversal_pending(&y);
         if needs_dense {
             ode.prepare_dense(&mut rhs);
-            emit(&mut samples, &times, &mut next, t, |s| sample(s, &ode.interpolate(s)));
+            emit(&mut samples, &times, &mut next, t, |s| {
+                sample(s, &ode.interpolate(s))
+            });
             if rec.reversal_pending(&y) {
                 let tr = bisect(ode.t_old(), t, |s| ode.interpolate(s)[4] * rec.x_dot_sign);
                 rec.shape.reversal_t = Some(tr);
@@ -317,11 +329,13 @@ struct Recorder {
     seen_negative_mass: bool,
     seen_tangential: bool,
     seen_deflection: bool,
+    has_mass_matrix: bool,
 }
 
 impl Recorder {
-    fn new(p: &crate::params::Params, _t_end: f64) -> Self {
+    fn new(p: &crate::params::Params, has_mass_matrix: bool) -> Self {
         Self {
+            has_mass_matrix,
             params: *p,
             warnings: Vec::new(),
             shape: Shape {
@@ -366,7 +380,7 @@ impl Recorder {
         }
         let st = State::from_array(y);
         let dg = diagnostics(&self.params, &st);
-        if !self.seen_negative_mass && dg.m_z < 0.0 {
+        if self.has_mass_matrix && !self.seen_negative_mass && dg.m_z < 0.0 {
             self.seen_negative_mass = true;
             self.warnings.push(Warning {
                 code: "negative_mass",
@@ -378,7 +392,7 @@ impl Recorder {
                 ),
             });
         }
-        if !self.seen_tangential && dg.one_minus_3a < 0.0 {
+        if self.has_mass_matrix && !self.seen_tangential && dg.one_minus_3a < 0.0 {
             self.seen_tangential = true;
             self.warnings.push(Warning {
                 code: "negative_tangential_det",

@@ -1,0 +1,264 @@
+//! Parameter flags and config files shared by `run`, `predict` and the other
+//! subcommands: a preset, then the config file, then the flags, each
+//! overriding the one before.
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use serde::Deserialize;
+use softlub::solve::{Output, SolveOptions};
+use softlub::{InitialState, Params, Preset, State};
+use std::path::PathBuf;
+
+/// Which model to integrate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelChoice {
+    /// Eq. (tdirect), first order in kappa.
+    Asymptotic,
+    /// Rigid wall (Appendix A).
+    Rigid,
+    /// (tdirect) with order reduction (no mass matrix).
+    OrderReduced,
+}
+
+/// Flags that set the parameters, initial state and solver options.
+#[derive(Debug, Clone, Default, Args)]
+pub struct ParamArgs {
+    /// Start from one of the paper's cases: fig2, fig3, fig3-nospin, fig4,
+    /// fig4-rigid, fig5-slow, fig5-fast, fig6, fig7.
+    #[arg(long)]
+    pub preset: Option<String>,
+    /// TOML file with the same keys as these flags, written with underscores.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Incline angle in radians, in [0, pi/2].
+    #[arg(long, allow_hyphen_values = true)]
+    pub alpha: Option<f64>,
+    /// Incline angle in degrees, in [0, 90].
+    #[arg(long, allow_hyphen_values = true)]
+    pub alpha_deg: Option<f64>,
+    /// Damping ratio xi > 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub xi: Option<f64>,
+    /// Wall compliance kappa >= 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub kappa: Option<f64>,
+    /// Lubrication parameter epsilon in (0, 1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub epsilon: Option<f64>,
+    /// Initial gap Delta(0) > 0 (default 1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub delta0: Option<f64>,
+    /// Initial normal velocity Delta'(0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub delta_dot0: Option<f64>,
+    /// Initial tangential position X_G(0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub x_g0: Option<f64>,
+    /// Initial tangential velocity X_G'(0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub x_dot0: Option<f64>,
+    /// Initial angle Theta(0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub theta0: Option<f64>,
+    /// Initial spin Theta'(0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub theta_dot0: Option<f64>,
+    /// End time T_end > 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub t_end: Option<f64>,
+    /// Relative tolerance (default 1e-10).
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance (default 1e-12).
+    #[arg(long)]
+    pub atol: Option<f64>,
+    /// Contact floor for Delta (default 0).
+    #[arg(long)]
+    pub contact_floor: Option<f64>,
+    /// Number of equally spaced output samples (default 1001).
+    #[arg(long)]
+    pub samples: Option<usize>,
+    /// Model: asymptotic (default), rigid, order-reduced.
+    #[arg(long, value_enum)]
+    pub model: Option<ModelChoice>,
+}
+
+/// The same settings as a TOML config file; unknown keys are an error.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// Preset name.
+    pub preset: Option<String>,
+    pub alpha: Option<f64>,
+    pub alpha_deg: Option<f64>,
+    pub xi: Option<f64>,
+    pub kappa: Option<f64>,
+    pub epsilon: Option<f64>,
+    pub delta0: Option<f64>,
+    pub delta_dot0: Option<f64>,
+    pub x_g0: Option<f64>,
+    pub x_dot0: Option<f64>,
+    pub theta0: Option<f64>,
+    pub theta_dot0: Option<f64>,
+    pub t_end: Option<f64>,
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    pub contact_floor: Option<f64>,
+    pub samples: Option<usize>,
+    pub model: Option<ModelChoice>,
+}
+
+impl Config {
+    /// Read and parse a config file; errors name the file and the bad key.
+    pub fn load(path: &std::path::Path) -> Result<Self> {
+        let text =
+            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        toml::from_str(&text)
+            .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.message().replace('\n', " ")))
+    }
+
+    /// Overlay `other` on `self` (values in `other` win).
+    pub fn overlay(self, o: Config) -> Config {
+        Config {
+            preset: o.preset.or(self.preset),
+            alpha: o.alpha.or(self.alpha),
+            alpha_deg: o.alpha_deg.or(self.alpha_deg),
+            xi: o.xi.or(self.xi),
+            kappa: o.kappa.or(self.kappa),
+            epsilon: o.epsilon.or(self.epsilon),
+            delta0: o.delta0.or(self.delta0),
+            delta_dot0: o.delta_dot0.or(self.delta_dot0),
+            x_g0: o.x_g0.or(self.x_g0),
+            x_dot0: o.x_dot0.or(self.x_dot0),
+            theta0: o.theta0.or(self.theta0),
+            theta_dot0: o.theta_dot0.or(self.theta_dot0),
+            t_end: o.t_end.or(self.t_end),
+            rtol: o.rtol.or(self.rtol),
+            atol: o.atol.or(self.atol),
+            contact_floor: o.contact_floor.or(self.contact_floor),
+            samples: o.samples.or(self.samples),
+            model: o.model.or(self.model),
+        }
+    }
+}
+
+impl From<&ParamArgs> for Config {
+    fn from(a: &ParamArgs) -> Self {
+        Config {
+            preset: a.preset.clone(),
+            alpha: a.alpha,
+            alpha_deg: a.alpha_deg,
+            xi: a.xi,
+            kappa: a.kappa,
+            epsilon: a.epsilon,
+            delta0: a.delta0,
+            delta_dot0: a.delta_dot0,
+            x_g0: a.x_g0,
+            x_dot0: a.x_dot0,
+            theta0: a.theta0,
+            theta_dot0: a.theta_dot0,
+            t_end: a.t_end,
+            rtol: a.rtol,
+            atol: a.atol,
+            contact_floor: a.contact_floor,
+            samples: a.samples,
+            model: a.model,
+        }
+    }
+}
+
+/// Everything a run needs, validated.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    pub preset: Option<Preset>,
+    pub params: Params,
+    pub initial: InitialState,
+    pub opts: SolveOptions,
+    pub model: ModelChoice,
+}
+
+/// Default case when no preset is given: the Fig. 7 parameters.
+const DEFAULT_PRESET: Preset = Preset::Fig7;
+
+impl Config {
+    /// Resolve into validated parameters: preset (or defaults), then keys.
+    pub fn resolve(&self) -> Result<Setup> {
+        let preset = match &self.preset {
+            Some(name) => Some(Preset::from_name(name).with_context(|| {
+                format!(
+                    "unknown preset {name:?}: expected one of {}",
+                    Preset::ALL.map(|p| p.name()).join(", ")
+                )
+            })?),
+            None => None,
+        };
+        let base = preset.unwrap_or(DEFAULT_PRESET).case();
+        let bp = base.params;
+        let alpha = match (self.alpha, self.alpha_deg) {
+            (Some(_), Some(_)) => {
+                bail!("give either alpha (radians) or alpha_deg (degrees), not both")
+            }
+            (Some(a), None) => a,
+            (None, Some(d)) => {
+                if !(0.0..=90.0).contains(&d) {
+                    bail!("invalid alpha_deg = {d}: allowed range is [0, 90] degrees");
+                }
+                d.to_radians().min(std::f64::consts::FRAC_PI_2)
+            }
+            (None, None) => bp.alpha(),
+        };
+        let mut model = self.model.unwrap_or(ModelChoice::Asymptotic);
+        if preset == Some(Preset::Fig4Rigid) && self.model.is_none() {
+            model = ModelChoice::Rigid;
+        }
+        let params = Params::new(
+            alpha,
+            self.xi.unwrap_or(bp.xi()),
+            self.kappa.unwrap_or(bp.kappa()),
+            self.epsilon.unwrap_or(bp.epsilon()),
+        )?;
+        let s0 = base.initial.state();
+        let initial = InitialState::new(State {
+            delta: self.delta0.unwrap_or(s0.delta),
+            x_g: self.x_g0.unwrap_or(s0.x_g),
+            theta: self.theta0.unwrap_or(s0.theta),
+            delta_dot: self.delta_dot0.unwrap_or(s0.delta_dot),
+            x_g_dot: self.x_dot0.unwrap_or(s0.x_g_dot),
+            theta_dot: self.theta_dot0.unwrap_or(s0.theta_dot),
+        })?;
+        let d = SolveOptions::default();
+        let opts = SolveOptions {
+            t_end: self.t_end.unwrap_or(base.t_end),
+            rtol: self.rtol.unwrap_or(d.rtol),
+            atol: self.atol.unwrap_or(d.atol),
+            contact_floor: self.contact_floor.unwrap_or(d.contact_floor),
+            output: Output::Uniform(self.samples.unwrap_or(1001)),
+            ..d
+        };
+        opts.validate()?;
+        Ok(Setup {
+            preset,
+            params,
+            initial,
+            opts,
+            model,
+        })
+    }
+}
+
+impl ParamArgs {
+    /// Preset, then config file, then flags.
+    pub fn setup(&self) -> Result<Setup> {
+        self.config()?.resolve()
+    }
+
+    /// The merged config (file overlaid by flags), unresolved.
+    pub fn config(&self) -> Result<Config> {
+        let file = match &self.config {
+            Some(p) => Config::load(p)?,
+            None => Config::default(),
+        };
+        Ok(file.overlay(Config::from(self)))
+    }
+}
