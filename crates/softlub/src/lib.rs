@@ -14,3 +14,4 @@ pub mod pressure;
 pub use error::{Error, Result};
 pub use params::{Case, InitialState, Params, Preset, State};
 pub mod solve;
+pub mod sweep;

@@ -1,0 +1,450 @@
+//! Outcome classes of a run, for sweeps and phase diagrams.
+//!
+//! [`classify`] is a pure function of the stop, the shape summary and the
+//! parameters. Precedence (decided here, documented in `docs/sweeps.md`): the
+//! class says how the run **ended**; a reversal of `X_G'` on the way is kept in
+//! the separate `reversed` flag (and its time), so a reversal that later
+//! crashes is `singular_crash` with `reversed = 1` (Fig. 6). The class
+//! `reversal` is given only when the run reversed and then reached the end
+//! time without a terminal event and without converging to steady sliding
+//! (it replaces `still_running` there).
+
+use crate::closed_form::{delta_inf, u_inf};
+use crate::error::Error;
+use crate::params::{Params, State};
+use crate::solve::{Block, ModelKind, Run, Shape, SingularKind, Stop, StopReason};
+use serde::Serialize;
+
+/// How a trajectory ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, PartialOrd, Ord)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// Fell onto a singular height with the velocity diverging (physics notes §2).
+    SingularCrash,
+    /// Reached a singular height gently, slaved to the sliding branch (§2).
+    SingularWhileSliding,
+    /// At the end time, within tolerance of the terminal state
+    /// `(U_inf, Delta_inf)` of Eqs. (ssv), (ssh), with `|Delta'|` small.
+    SteadySliding,
+    /// `Delta > 1/epsilon`: lubrication lost.
+    LiftOff,
+    /// `Delta` reached the contact floor.
+    Contact,
+    /// `X_G'` changed sign and the run reached the end time without another class.
+    Reversal,
+    /// Reached the end time, not at the terminal state.
+    StillRunning,
+    /// The integrator gave up (step-size collapse away from every singular
+    /// height, or too many steps); `t_stop` is where it was.
+    SolverFailure,
+}
+
+impl Outcome {
+    /// Every class, in legend order.
+    pub const ALL: [Outcome; 8] = [
+        Outcome::SingularCrash,
+        Outcome::SingularWhileSliding,
+        Outcome::SteadySliding,
+        Outcome::LiftOff,
+        Outcome::Contact,
+        Outcome::Reversal,
+        Outcome::StillRunning,
+        Outcome::SolverFailure,
+    ];
+
+    /// Name in CSV and JSON.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Outcome::SingularCrash => "singular_crash",
+            Outcome::SingularWhileSliding => "singular_while_sliding",
+            Outcome::SteadySliding => "steady_sliding",
+            Outcome::LiftOff => "lift_off",
+            Outcome::Contact => "contact",
+            Outcome::Reversal => "reversal",
+            Outcome::StillRunning => "still_running",
+            Outcome::SolverFailure => "solver_failure",
+        }
+    }
+
+    /// Parse a name written by [`Outcome::name`].
+    pub fn from_name(s: &str) -> Option<Outcome> {
+        Outcome::ALL.into_iter().find(|o| o.name() == s)
+    }
+}
+
+/// Tolerances of [`classify`]. Defaults: relative `1e-3` on `X_G'` vs `U_inf`
+/// and on `Delta` vs `Delta_inf`, and `|Delta'| <= 1e-3 Delta_inf`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ClassifyOptions {
+    /// Relative tolerance on the speed and the height. Default `1e-3`.
+    pub steady_rtol: f64,
+    /// Bound on `|Delta'| / Delta_inf`. Default `1e-3`.
+    pub steady_delta_dot: f64,
+}
+
+impl Default for ClassifyOptions {
+    fn default() -> Self {
+        Self {
+            steady_rtol: 1e-3,
+            steady_delta_dot: 1e-3,
+        }
+    }
+}
+
+/// Is `s` within tolerance of the terminal steady sliding state? Only models
+/// with a compliant wall have one (the rigid wall has no Eq. (ssv)).
+pub fn is_steady(s: &State, p: &Params, model: ModelKind, o: &ClassifyOptions) -> bool {
+    if model == ModelKind::Rigid {
+        return false;
+    }
+    let (Some(u), Some(d)) = (u_inf(p), delta_inf(p)) else {
+        return false;
+    };
+    ((s.x_g_dot - u) / u).abs() <= o.steady_rtol
+        && ((s.delta - d) / d).abs() <= o.steady_rtol
+        && s.delta_dot.abs() <= o.steady_delta_dot * d
+}
+
+/// Classify a finished run (pure function; see the module docs for the
+/// precedence of a reversal).
+pub fn classify(
+    stop: &Stop,
+    shape: &Shape,
+    p: &Params,
+    model: ModelKind,
+    o: &ClassifyOptions,
+) -> Outcome {
+    match stop.reason {
+        StopReason::Singularity { kind, .. } => match kind {
+            SingularKind::Crash => Outcome::SingularCrash,
+            SingularKind::WhileSliding => Outcome::SingularWhileSliding,
+        },
+        StopReason::Contact { .. } => Outcome::Contact,
+        StopReason::LubricationLost { .. } => Outcome::LiftOff,
+        StopReason::EndTime => {
+            if is_steady(&stop.state, p, model, o) {
+                Outcome::SteadySliding
+            } else if shape.reversal_t.is_some() {
+                Outcome::Reversal
+            } else {
+                Outcome::StillRunning
+            }
+        }
+    }
+}
+
+/// One row of a sweep's results: the class and what is needed to read it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Record {
+    /// Outcome class.
+    pub outcome: Outcome,
+    /// The singular block and height for singular stops.
+    pub singular: Option<(Block, f64)>,
+    /// Stop time (or where the integrator gave up).
+    pub t_stop: f64,
+    /// Final state (absent for a solver failure).
+    pub state: Option<State>,
+    /// Local extrema of `Delta` (oscillations).
+    pub delta_extrema: usize,
+    /// First sign change of `X_G'`, if any.
+    pub reversal_t: Option<f64>,
+    /// Number of validity warnings.
+    pub warnings: usize,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: usize,
+}
+
+/// CSV columns written after the axis columns, in order.
+pub const RECORD_COLUMNS: [&str; 17] = [
+    "outcome",
+    "singular_block",
+    "singular_height",
+    "t_stop",
+    "delta",
+    "x_g",
+    "theta",
+    "delta_dot",
+    "x_g_dot",
+    "theta_dot",
+    "delta_extrema",
+    "reversed",
+    "reversal_t",
+    "warnings",
+    "steps",
+    "rhs_evals",
+    "error",
+];
+
+/// Shortest round-trip decimal for finite numbers; empty for NaN or infinity
+/// (which never reach output as numbers).
+pub fn csv_num(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        String::new()
+    }
+}
+
+impl Record {
+    /// The record of a finished run.
+    pub fn from_run(r: &Run, model: ModelKind, o: &ClassifyOptions) -> Record {
+        let t = &r.trajectory;
+        let singular = match t.stop.reason {
+            StopReason::Singularity { block, height, .. } => Some((block, height)),
+            _ => None,
+        };
+        Record {
+            outcome: classify(&t.stop, &r.shape, &t.params, model, o),
+            singular,
+            t_stop: t.stop.t,
+            state: Some(t.stop.state),
+            delta_extrema: r.shape.delta_extrema,
+            reversal_t: r.shape.reversal_t,
+            warnings: t.warnings.len(),
+            steps: t.stats.steps,
+            rhs_evals: t.stats.rhs_evals,
+        }
+    }
+
+    /// The record of a run whose integrator failed.
+    pub fn from_error(e: &Error) -> Record {
+        let t_stop = match *e {
+            Error::StepSizeTooSmall { t, .. } | Error::TooManySteps { t, .. } => t,
+            _ => f64::NAN,
+        };
+        Record {
+            outcome: Outcome::SolverFailure,
+            singular: None,
+            t_stop,
+            state: None,
+            delta_extrema: 0,
+            reversal_t: None,
+            warnings: 0,
+            steps: 0,
+            rhs_evals: 0,
+        }
+    }
+
+    /// The fields of [`RECORD_COLUMNS`] as CSV text (no newline). `error` is
+    /// the solver's message for a failure (commas replaced), else empty.
+    pub fn csv_fields(&self, error: Option<&Error>) -> String {
+        let (block, height) = match self.singular {
+            Some((b, h)) => (
+                match b {
+                    Block::Normal => "normal",
+                    Block::Tangential => "tangential",
+                },
+                csv_num(h),
+            ),
+            None => ("", String::new()),
+        };
+        let st = self
+            .state
+            .map(|s| {
+                [s.delta, s.x_g, s.theta, s.delta_dot, s.x_g_dot, s.theta_dot]
+                    .map(csv_num)
+                    .join(",")
+            })
+            .unwrap_or_else(|| ",,,,,".to_string());
+        let err = error
+            .map(|e| e.to_string().replace([',', '\n', '"'], ";"))
+            .unwrap_or_default();
+        format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            self.outcome.name(),
+            block,
+            height,
+            csv_num(self.t_stop),
+            st,
+            self.delta_extrema,
+            u8::from(self.reversal_t.is_some()),
+            self.reversal_t.map(csv_num).unwrap_or_default(),
+            self.warnings,
+            self.steps,
+            self.rhs_evals,
+            err
+        )
+    }
+}
+
+/// Run one point and give its record and CSV fields (never an error: solver
+/// failures become [`Outcome::SolverFailure`]).
+pub fn evaluate(base: &super::Base, o: &ClassifyOptions) -> (Record, String) {
+    match base.run() {
+        Ok(r) => {
+            let rec = Record::from_run(&r, base.model, o);
+            let f = rec.csv_fields(None);
+            (rec, f)
+        }
+        Err(e) => {
+            let rec = Record::from_error(&e);
+            let f = rec.csv_fields(Some(&e));
+            (rec, f)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solve::{Output, SolveOptions};
+    use crate::sweep::Base;
+    use crate::Preset;
+
+    fn stop(reason: StopReason, state: State) -> Stop {
+        Stop {
+            t: 1.0,
+            reason,
+            state,
+        }
+    }
+
+    fn fig7() -> Params {
+        Preset::Fig7.case().params
+    }
+
+    #[test]
+    fn classes_from_stop_reasons() {
+        let p = fig7();
+        let o = ClassifyOptions::default();
+        let sh = Shape::default();
+        let s = State {
+            delta: 0.62,
+            ..Default::default()
+        };
+        let sing = |kind| StopReason::Singularity {
+            block: Block::Normal,
+            height: 0.62,
+            kind,
+        };
+        let c = |r| classify(&stop(r, s), &sh, &p, ModelKind::Asymptotic, &o);
+        assert_eq!(c(sing(SingularKind::Crash)), Outcome::SingularCrash);
+        assert_eq!(
+            c(sing(SingularKind::WhileSliding)),
+            Outcome::SingularWhileSliding
+        );
+        assert_eq!(c(StopReason::Contact { floor: 0.0 }), Outcome::Contact);
+        assert_eq!(
+            c(StopReason::LubricationLost { threshold: 10.0 }),
+            Outcome::LiftOff
+        );
+        assert_eq!(c(StopReason::EndTime), Outcome::StillRunning);
+        // A reversal does not override a terminal event ...
+        let rev = Shape {
+            reversal_t: Some(0.4),
+            ..Shape::default()
+        };
+        assert_eq!(
+            classify(
+                &stop(sing(SingularKind::Crash), s),
+                &rev,
+                &p,
+                ModelKind::Asymptotic,
+                &o
+            ),
+            Outcome::SingularCrash
+        );
+        // ... but replaces still_running at the end time.
+        assert_eq!(
+            classify(
+                &stop(StopReason::EndTime, s),
+                &rev,
+                &p,
+                ModelKind::Asymptotic,
+                &o
+            ),
+            Outcome::Reversal
+        );
+    }
+
+    #[test]
+    fn steady_sliding_tolerance() {
+        // Fig. 7: U_inf ~ 1.72, Delta_inf ~ 0.524 (Eqs. (ssv), (ssh)).
+        let p = fig7();
+        let (u, d) = (u_inf(&p).unwrap(), delta_inf(&p).unwrap());
+        assert!((u - 1.72).abs() < 0.01 && (d - 0.524).abs() < 1e-3);
+        let o = ClassifyOptions::default();
+        let at = |du: f64, dd: f64, ddot: f64| {
+            let s = State {
+                delta: d * (1.0 + dd),
+                x_g_dot: u * (1.0 + du),
+                delta_dot: ddot,
+                ..Default::default()
+            };
+            classify(
+                &stop(StopReason::EndTime, s),
+                &Shape::default(),
+                &p,
+                ModelKind::OrderReduced,
+                &o,
+            )
+        };
+        assert_eq!(at(0.0, 0.0, 0.0), Outcome::SteadySliding);
+        assert_eq!(at(9e-4, -9e-4, 4e-4), Outcome::SteadySliding);
+        assert_eq!(at(2e-3, 0.0, 0.0), Outcome::StillRunning);
+        assert_eq!(at(0.0, -2e-3, 0.0), Outcome::StillRunning);
+        assert_eq!(at(0.0, 0.0, 1e-3), Outcome::StillRunning);
+        // The rigid wall has no terminal sliding state.
+        let s = State {
+            delta: d,
+            x_g_dot: u,
+            ..Default::default()
+        };
+        assert_eq!(
+            classify(
+                &stop(StopReason::EndTime, s),
+                &Shape::default(),
+                &p,
+                ModelKind::Rigid,
+                &o
+            ),
+            Outcome::StillRunning
+        );
+    }
+
+    fn preset_record(p: Preset) -> Record {
+        let c = p.case();
+        let base = Base {
+            model: ModelKind::Asymptotic,
+            params: c.params,
+            initial: c.initial,
+            opts: SolveOptions {
+                t_end: c.t_end,
+                output: Output::EndsOnly,
+                ..Default::default()
+            },
+        };
+        evaluate(&base, &ClassifyOptions::default()).0
+    }
+
+    #[test]
+    fn figure_presets_are_classified_as_the_paper_describes() {
+        // Fig. 5 slow (X_G'(0) = 2.1 < U_c ~ 2.30): sedimentation, a crash
+        // onto Delta_c1 = (15 kappa xi / 8)^(2/7) ~ 0.6198 at T ~ 1.268.
+        let slow = preset_record(Preset::Fig5Slow);
+        assert_eq!(slow.outcome, Outcome::SingularCrash);
+        let (block, h) = slow.singular.unwrap();
+        assert_eq!(block, Block::Normal);
+        assert!((h - (15.0f64 * 0.1 / 8.0).powf(2.0 / 7.0)).abs() < 1e-12);
+        assert!((slow.t_stop - 1.268).abs() < 1e-3, "{}", slow.t_stop);
+        // Fig. 5 fast (2.5 > U_c): slides first; not a crash.
+        let fast = preset_record(Preset::Fig5Fast);
+        assert_ne!(fast.outcome, Outcome::SingularCrash);
+        assert_eq!(fast.outcome, Outcome::SingularWhileSliding);
+        assert!(fast.t_stop > 5.0);
+        // Fig. 6: X_G' changes sign (reversal), then the tangential block
+        // blows up.
+        let f6 = preset_record(Preset::Fig6);
+        assert!(f6.reversal_t.is_some_and(|t| t > 0.3 && t < 0.45));
+        assert_eq!(f6.outcome, Outcome::SingularCrash);
+        assert_eq!(f6.singular.unwrap().0, Block::Tangential);
+        let row = f6.csv_fields(None);
+        assert!(
+            row.starts_with("singular_crash,tangential,0.228652525963"),
+            "{row}"
+        );
+        assert_eq!(row.split(',').count(), RECORD_COLUMNS.len());
+    }
+}

@@ -1,0 +1,51 @@
+//! Parameter sweeps, outcome classes and the sedimentation–sliding threshold.
+//!
+//! A [`Sweep`] is a base run ([`Base`]) plus axes: grid axes ([`GridAxis`],
+//! with [`Values`] as a list, `linspace`, `logspace` or a seeded random
+//! sample), combined as an outer product in the given order with the last
+//! axis varying fastest, and optionally a joint [`Sample`] (random or Latin
+//! hypercube) over further axes. Row `i` is a pure function of `i`
+//! ([`Sweep::point`]): every value, random ones included, is computed on
+//! demand from a counter-based generator ([`rng`]), so a sweep of any size
+//! needs no storage and gives the same rows on every platform, thread count
+//! and cluster split.
+//!
+//! Each run is classified by [`classify`] into an [`Outcome`]
+//! (`singular_crash`, `singular_while_sliding`, `steady_sliding`, `lift_off`,
+//! `contact`, `reversal`, `still_running`, `solver_failure`) and summarised
+//! as a [`Record`] (one CSV row). [`threshold`] bisects the critical initial
+//! speed of the sedimentation–sliding transition and compares it with
+//! Eq. (tresh).
+//!
+//! # Example
+//! ```
+//! use softlub::sweep::{evaluate, Axis, Base, GridAxis, Outcome, Sweep, Values};
+//! use softlub::solve::{ModelKind, SolveOptions};
+//! let c = softlub::Preset::Fig5Slow.case();
+//! let base = Base {
+//!     model: ModelKind::Asymptotic,
+//!     params: c.params,
+//!     initial: c.initial,
+//!     opts: SolveOptions { t_end: 50.0, rtol: 1e-8, ..Default::default() },
+//! };
+//! let axis = GridAxis { axis: Axis::XDot0, values: Values::List(vec![2.1, 2.5]) };
+//! let s = Sweep::new(base, vec![axis], None)?;
+//! let classes: Vec<Outcome> = (0..s.len())
+//!     .map(|i| Ok(evaluate(&s.setup(i)?, &Default::default()).0.outcome))
+//!     .collect::<softlub::Result<_>>()?;
+//! assert_eq!(classes, [Outcome::SingularCrash, Outcome::SingularWhileSliding]);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod axis;
+mod classify;
+mod plan;
+pub mod rng;
+mod threshold;
+
+pub use axis::{Axis, Sample, SampleMethod, Values};
+pub use classify::{
+    classify, csv_num, evaluate, is_steady, ClassifyOptions, Outcome, Record, RECORD_COLUMNS,
+};
+pub use plan::{Base, GridAxis, Sweep};
+pub use threshold::{threshold, Threshold, ThresholdOptions};
