@@ -156,10 +156,10 @@ impl Sweep {
         let mut len: u64 = 1;
         for g in &grid {
             g.values.validate(g.axis)?;
-            len = len.checked_mul(g.values.len()).unwrap_or(u64::MAX);
+            len = len.saturating_mul(g.values.len());
         }
         if let Some(s) = &sample {
-            len = len.checked_mul(s.n).unwrap_or(u64::MAX);
+            len = len.saturating_mul(s.n);
         }
         if len > 1u64 << 63 {
             return Err(Error::Inconsistent(format!(
