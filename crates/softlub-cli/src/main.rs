@@ -3,9 +3,13 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod cmd_merge;
 mod cmd_predict;
 mod cmd_run;
+mod cmd_sweep;
+mod cmd_threshold;
 mod io;
+mod plot_sweep;
 mod setup;
 
 /// Soft-lubrication dynamics of a cylinder near a compliant wall
@@ -23,6 +27,12 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Print every closed-form prediction of the paper for the parameters.
     Predict(cmd_predict::PredictArgs),
+    /// Run a parameter sweep: classified outcomes in resumable chunks.
+    Sweep(cmd_sweep::SweepArgs),
+    /// Join the outputs of `sweep --shard K/N` runs into one results.csv.
+    Merge(cmd_merge::MergeArgs),
+    /// Bisect the sedimentation-sliding threshold and compare with Eq. (tresh).
+    Threshold(cmd_threshold::ThresholdArgs),
 }
 
 fn main() -> ExitCode {
@@ -30,6 +40,9 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Run(a) => cmd_run::run(a),
         Command::Predict(a) => cmd_predict::run(a),
+        Command::Sweep(a) => cmd_sweep::run(a),
+        Command::Merge(a) => cmd_merge::run(a),
+        Command::Threshold(a) => cmd_threshold::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
