@@ -6,6 +6,8 @@ use crate::cmd_sweep::{chunk_path, concatenate, present_chunks, Manifest};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::Value;
+use softlub::sweep::Axis;
+use softlub::Params;
 use std::path::PathBuf;
 
 /// Arguments of `softlub merge`.
@@ -17,6 +19,12 @@ pub struct MergeArgs {
     /// Replace a different sweep's results in --out.
     #[arg(long)]
     pub force: bool,
+    /// Draw the outcome map of the merged results to this .png or .svg.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// The two columns to plot, `X,Y` (as for `softlub sweep`).
+    #[arg(long, value_name = "X,Y")]
+    pub plot_axes: Option<String>,
     /// The shard output folders (each written by `softlub sweep --shard K/N`).
     #[arg(required = true)]
     pub shards: Vec<PathBuf>,
@@ -121,6 +129,35 @@ pub fn run(a: &MergeArgs) -> Result<()> {
             );
         }
     }
+    // Plot settings are checked before anything is written.
+    let plot = match &a.plot {
+        Some(p) => {
+            crate::plot_sweep::check_format(p)?;
+            let def = &m.definition;
+            let cols: Vec<String> = def["columns"]
+                .as_array()
+                .map(|c| {
+                    c.iter()
+                        .filter_map(|x| x.as_str().map(String::from))
+                        .collect()
+                })
+                .unwrap_or_default();
+            let axes: Vec<Axis> = cols
+                .iter()
+                .take_while(|c| c.as_str() != "outcome")
+                .map(|c| Axis::from_name(c))
+                .collect::<softlub::Result<_>>()?;
+            let b = &def["base"];
+            let f = |k: &str| {
+                b[k].as_f64()
+                    .with_context(|| format!("manifest definition has no base.{k}"))
+            };
+            let params = Params::new(f("alpha")?, f("xi")?, f("kappa")?, f("epsilon")?)?;
+            let chosen = crate::plot_sweep::choose_axes(&cols, &axes, a.plot_axes.as_deref())?;
+            Some((p.clone(), chosen, params, axes))
+        }
+        None => None,
+    };
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     m.write(&a.out)?;
     let head = header_of(&m.definition)?;
@@ -134,5 +171,9 @@ pub fn run(a: &MergeArgs) -> Result<()> {
         n,
         target.display()
     );
+    if let Some((p, chosen, params, axes)) = plot {
+        crate::plot_sweep::outcome_map(&target, &p, &chosen, &params, &axes)?;
+        println!("outcome map -> {}", p.display());
+    }
     Ok(())
 }
