@@ -63,6 +63,19 @@ struct SweepFile {
     axes: toml::Table,
     sample: Option<SampleFile>,
     classify: Option<ClassifyFile>,
+    solver: Option<SolverFile>,
+}
+
+/// Solver settings that run configs do not have.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SolverFile {
+    /// A singular height counts as reached within this relative distance
+    /// (default 1e-11 as in `softlub run`; 1e-6 is 1.6x faster and changes no
+    /// class, see docs/sweeps.md).
+    singular_rtol: Option<f64>,
+    /// Maximum accepted steps per trajectory (default 2e6).
+    max_steps: Option<usize>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -194,11 +207,22 @@ pub fn load(path: &Path) -> Result<Loaded> {
         .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.message().replace('\n', " ")))?;
     let ctx = || format!("{}", path.display());
     let setup = file.base.resolve().with_context(ctx)?;
+    let mut opts = setup.opts;
+    if let Some(sv) = &file.solver {
+        if let Some(r) = sv.singular_rtol {
+            opts.singular_rtol = r;
+        }
+        if let Some(m) = sv.max_steps {
+            opts.max_steps = m;
+        }
+        opts.validate()
+            .map_err(|e| anyhow::anyhow!("{}: [solver]: {e}", path.display()))?;
+    }
     let base = Base {
         model: model_kind(setup.model),
         params: setup.params,
         initial: setup.initial,
-        opts: setup.opts,
+        opts,
     };
     let mut grid = Vec::new();
     for (name, v) in &file.axes {

@@ -4,24 +4,41 @@
 //! `cargo run --release -p softlub --example sweep_throughput [N]`
 //! runs `N` (default 20000) trajectories with `X_G'(0)` in `[0, 5]`,
 //! `T_end = 50`, `rtol = 1e-8` (`atol = 1e-10`), asymptotic model, Fig. 5
-//! parameters (alpha = pi/4, xi = 1, kappa = 0.1, epsilon = 0.1). The rows
-//! are checked to be identical between thread counts, and the outcome counts
-//! are checked against the threshold (crash below ~2.19, none above), so a
-//! fast wrong answer does not pass.
+//! parameters (alpha = pi/4, xi = 1, kappa = 0.1, epsilon = 0.1), once with
+//! the default singular-height tolerance (`singular_rtol = 1e-11`) and once
+//! with the looser `1e-6` a sweep can choose (`[solver] singular_rtol`).
+//!
+//! Besides the wall-clock rate it prints the process CPU time per trajectory
+//! (from `/proc/self/stat`), which is what the rate on an idle machine would
+//! be: the development machine is shared, and wall-clock rates there are
+//! lower. The rows are checked to be identical between thread counts, the
+//! crash count against the threshold (~2.188), and the two tolerances against
+//! each other (same classes, stop times close), so a fast wrong answer does
+//! not pass.
 use softlub::solve::{ModelKind, SolveOptions};
-use softlub::sweep::{evaluate, Axis, Base, GridAxis, Outcome, Sweep, Values};
+use softlub::sweep::{evaluate, Axis, Base, GridAxis, Outcome, Record, Sweep, Values};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-/// (row index, CSV fields, steps, rhs evaluations, outcome).
-type Row = (u64, String, usize, usize, Outcome);
+/// Process user + system CPU seconds (Linux), or NaN elsewhere.
+fn cpu_seconds() -> f64 {
+    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    // Fields after the command name (which is in parentheses).
+    let rest = &s[s.rfind(')').map_or(0, |i| i + 2)..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| {
+        f.get(i)
+            .and_then(|x| x.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    // utime and stime are fields 14 and 15 of the line (11 and 12 here), in
+    // clock ticks of 1/100 s on Linux.
+    (ticks(11) + ticks(12)) / 100.0
+}
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let n: u64 = std::env::args()
-        .nth(1)
-        .map(|s| s.parse())
-        .transpose()?
-        .unwrap_or(20_000);
+fn sweep(n: u64, singular_rtol: f64) -> Sweep {
     let c = softlub::Preset::Fig5Fast.case();
     let base = Base {
         model: ModelKind::Asymptotic,
@@ -31,6 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             t_end: 50.0,
             rtol: 1e-8,
             atol: 1e-10,
+            singular_rtol,
             ..Default::default()
         },
     };
@@ -42,62 +60,97 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             n,
         },
     };
-    let sweep = Sweep::new(base, vec![axis], None)?;
-    println!("Fig. 5 setup, x_dot0 in [0, 5], {n} trajectories, T_end = 50, rtol = 1e-8");
-    let mut reference: Option<Vec<String>> = None;
-    for threads in [1usize, 2] {
-        let next = AtomicU64::new(0);
-        let t0 = Instant::now();
-        let mut parts: Vec<Vec<Row>> = Vec::new();
-        std::thread::scope(|s| {
-            let hs: Vec<_> = (0..threads)
-                .map(|_| {
-                    s.spawn(|| {
-                        let mut out = Vec::new();
-                        loop {
-                            let i = next.fetch_add(64, Ordering::Relaxed);
-                            if i >= sweep.len() {
-                                break;
-                            }
-                            for j in i..(i + 64).min(sweep.len()) {
-                                let b = sweep.setup(j).expect("validated");
-                                let (r, row) = evaluate(&b, &Default::default());
-                                out.push((j, row, r.steps, r.rhs_evals, r.outcome));
-                            }
+    Sweep::new(base, vec![axis], None).expect("valid sweep")
+}
+
+fn run_all(s: &Sweep, threads: usize) -> Vec<(Record, String)> {
+    let next = AtomicU64::new(0);
+    let mut parts: Vec<Vec<(u64, Record, String)>> = Vec::new();
+    std::thread::scope(|sc| {
+        let hs: Vec<_> = (0..threads)
+            .map(|_| {
+                sc.spawn(|| {
+                    let mut out = Vec::new();
+                    loop {
+                        let i = next.fetch_add(64, Ordering::Relaxed);
+                        if i >= s.len() {
+                            break;
                         }
-                        out
-                    })
+                        for j in i..(i + 64).min(s.len()) {
+                            let (r, row) =
+                                evaluate(&s.setup(j).expect("validated"), &Default::default());
+                            out.push((j, r, row));
+                        }
+                    }
+                    out
                 })
-                .collect();
-            parts = hs.into_iter().map(|h| h.join().unwrap()).collect();
-        });
-        let dt = t0.elapsed().as_secs_f64();
-        let mut rows: Vec<_> = parts.into_iter().flatten().collect();
-        rows.sort_by_key(|r| r.0);
-        let steps: usize = rows.iter().map(|r| r.2).sum();
-        let rhs: usize = rows.iter().map(|r| r.3).sum();
-        let crash = rows
-            .iter()
-            .filter(|r| r.4 == Outcome::SingularCrash)
-            .count();
-        let u_crash = crash as f64 / n as f64 * 5.0;
-        assert!(
-            (u_crash - 2.19).abs() < 0.02,
-            "crash fraction wrong: threshold ~ {u_crash}"
-        );
-        let texts: Vec<String> = rows.into_iter().map(|r| r.1).collect();
-        match &reference {
-            None => reference = Some(texts),
-            Some(r) => assert!(r == &texts, "rows differ between thread counts"),
+            })
+            .collect();
+        parts = hs.into_iter().map(|h| h.join().unwrap()).collect();
+    });
+    let mut rows: Vec<_> = parts.into_iter().flatten().collect();
+    rows.sort_by_key(|r| r.0);
+    rows.into_iter().map(|r| (r.1, r.2)).collect()
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let n: u64 = std::env::args()
+        .nth(1)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(20_000);
+    println!(
+        "Fig. 5 setup (alpha = pi/4, xi = 1, kappa = epsilon = 0.1), x_dot0 in [0, 5], \
+         {n} trajectories, T_end = 50, rtol = 1e-8, atol = 1e-10"
+    );
+    let mut per_tol: Vec<Vec<Record>> = Vec::new();
+    for singular_rtol in [1e-11, 1e-6] {
+        let s = sweep(n, singular_rtol);
+        let mut reference: Option<Vec<String>> = None;
+        for threads in [1usize, 2] {
+            let (t0, c0) = (Instant::now(), cpu_seconds());
+            let rows = run_all(&s, threads);
+            let (dt, cpu) = (t0.elapsed().as_secs_f64(), cpu_seconds() - c0);
+            let steps: usize = rows.iter().map(|r| r.0.steps).sum();
+            let rhs: usize = rows.iter().map(|r| r.0.rhs_evals).sum();
+            let crash = rows
+                .iter()
+                .filter(|r| r.0.outcome == Outcome::SingularCrash)
+                .count();
+            let u_crash = crash as f64 / n as f64 * 5.0;
+            assert!(
+                (u_crash - 2.19).abs() < 0.02,
+                "crash fraction wrong: {u_crash}"
+            );
+            let texts: Vec<String> = rows.iter().map(|r| r.1.clone()).collect();
+            match &reference {
+                None => reference = Some(texts),
+                Some(r) => assert!(r == &texts, "rows differ between thread counts"),
+            }
+            println!(
+                "singular_rtol {singular_rtol:e}, threads {threads}: wall {:.0} traj/s ({:.2e}/min); \
+                 CPU {:.1} us/traj -> {:.2e}/min on 2 idle cores; mean steps {:.1}, rhs evals {:.1}",
+                n as f64 / dt,
+                n as f64 / dt * 60.0,
+                cpu * 1e6 / n as f64,
+                2.0 * 60.0 * n as f64 / cpu,
+                steps as f64 / n as f64,
+                rhs as f64 / n as f64,
+            );
+            if threads == 2 {
+                per_tol.push(rows.into_iter().map(|r| r.0).collect());
+            }
         }
-        println!(
-            "threads {threads}: {:.0} trajectories/s ({:.3e} per minute), {:.1} us/trajectory/thread; mean steps {:.1}, mean rhs evals {:.1}; crashes {crash} (threshold ~ {u_crash:.4})",
-            n as f64 / dt,
-            n as f64 / dt * 60.0,
-            dt * 1e6 * threads as f64 / n as f64,
-            steps as f64 / n as f64,
-            rhs as f64 / n as f64,
-        );
     }
+    // The looser singular tolerance changes no class, and the stop times little.
+    let (a, b) = (&per_tol[0], &per_tol[1]);
+    let mut dmax: f64 = 0.0;
+    for (x, y) in a.iter().zip(b) {
+        assert_eq!(x.outcome, y.outcome);
+        dmax = dmax.max((x.t_stop - y.t_stop).abs());
+    }
+    println!(
+        "singular_rtol 1e-6 vs 1e-11: identical classes, max |t_stop difference| = {dmax:.2e}"
+    );
     Ok(())
 }
