@@ -21,6 +21,14 @@ pub enum Error {
     /// Two inputs that cannot be given together, or an input that needs another.
     #[error("inconsistent input: {0}")]
     Inconsistent(String),
+    /// A required input was not given.
+    #[error("missing input {field}: {what}")]
+    Missing {
+        /// Name of the field, as written in configs (`r`, `eta`, ...).
+        field: &'static str,
+        /// What the field is, with its unit.
+        what: &'static str,
+    },
     /// The integrator could not continue: step size fell below round-off.
     #[error("step size too small at t = {t} (h = {h})")]
     StepSizeTooSmall {

@@ -11,3 +11,4 @@ pub mod params;
 pub use error::{Error, Result};
 pub use params::{Case, InitialState, Params, Preset, State};
 pub mod solve;
+pub mod units;
