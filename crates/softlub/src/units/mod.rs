@@ -221,10 +221,7 @@ impl Conversion {
         };
         let l = (p.r * p.delta0).sqrt();
         let checks = validity::checks(&validity::CheckInputs {
-            epsilon: eps,
-            kappa: params.kappa(),
-            xi,
-            alpha: p.alpha,
+            params,
             thin_layer: p.h_s / l,
             re_eps: p.rho_fluid * l * c / p.eta * eps,
             density_ratio: p.rho_fluid / p.rho,
@@ -310,8 +307,8 @@ impl Conversion {
         if k <= 0.0 {
             return None;
         }
-        let u_c = (7.5 * self.params.alpha().cos()).sqrt();
-        let delta_c1 = validity::delta_c1(k, self.params.xi());
+        let u_c = crate::closed_form::u_c(&self.params);
+        let delta_c1 = validity::delta_c1(&self.params);
         Some(Threshold {
             u_c,
             u_c_si: u_c * self.scales.c,
@@ -324,14 +321,11 @@ impl Conversion {
     /// Long-term steady sliding, Eqs. (ssv) and (ssh), in both units; `None`
     /// unless `0 < alpha < pi/2` and `kappa > 0`.
     pub fn steady_sliding(&self) -> Option<SteadySliding> {
-        let p = &self.params;
-        validity::steady_sliding(p.alpha(), p.xi(), p.kappa(), p.epsilon()).map(|(u, d)| {
-            SteadySliding {
-                u_inf: u,
-                u_inf_si: u * self.scales.c,
-                delta_inf: d,
-                delta_inf_si: d * self.scales.gap,
-            }
+        validity::steady_sliding(&self.params).map(|(u, d)| SteadySliding {
+            u_inf: u,
+            u_inf_si: u * self.scales.c,
+            delta_inf: d,
+            delta_inf_si: d * self.scales.gap,
         })
     }
 

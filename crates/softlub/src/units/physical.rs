@@ -277,7 +277,11 @@ impl PhysicalInput {
         )?;
         let h_s = check(
             "h_s",
-            required(self.h_s, "h_s", "soft layer thickness, m (0 for a rigid wall)")?,
+            required(
+                self.h_s,
+                "h_s",
+                "soft layer thickness, m (0 for a rigid wall)",
+            )?,
             "[0, inf) m",
             |v| v >= 0.0,
         )?;
@@ -305,11 +309,11 @@ impl PhysicalInput {
             (Some(a), None) => check("alpha", a, "[0, pi/2] rad", |a| {
                 (0.0..=std::f64::consts::FRAC_PI_2).contains(&a)
             })?,
-            (None, Some(d)) => {
-                check("alpha_deg", d, "[0, 90] degrees", |d| (0.0..=90.0).contains(&d))?
-                    .to_radians()
-                    .min(std::f64::consts::FRAC_PI_2)
-            }
+            (None, Some(d)) => check("alpha_deg", d, "[0, 90] degrees", |d| {
+                (0.0..=90.0).contains(&d)
+            })?
+            .to_radians()
+            .min(std::f64::consts::FRAC_PI_2),
             (None, None) => 0.0,
         };
 
@@ -347,8 +351,8 @@ impl PhysicalInput {
         ]);
         if !lame.is_empty() && !eng.is_empty() {
             return Err(Error::Inconsistent(format!(
-                "both {} and {} given: give the wall's elasticity as mu and lambda, or as \
-                 young and poisson, not both",
+                "both {} (Lamé) and {} (engineering) given: give the wall's elasticity as mu \
+                 and lambda, or as young and poisson, not both",
                 lame.join(" and "),
                 eng.join(" and ")
             )));
@@ -372,9 +376,9 @@ impl PhysicalInput {
             )),
             _ if h_s == 0.0 => Ok(None),
             _ => Err(Error::Missing {
-                field: "mu",
-                what: "the wall's elasticity: give mu and lambda, or young and poisson \
-                       (or h_s = 0 for a rigid wall)",
+                field: "elasticity",
+                what: "the wall's elastic constants, give mu and lambda, or young and poisson, \
+                       in Pa (or h_s = 0 for a rigid wall)",
             }),
         }
     }
@@ -414,9 +418,12 @@ impl PhysicalInput {
         let phi = check("phi", self.phi.unwrap_or_default(), "(0, 1)", |p| {
             p > 0.0 && p < 1.0
         })?;
-        let beta = check("beta", self.beta.unwrap_or_default(), "(0, inf) 1/Pa", |b| {
-            b > 0.0
-        })?;
+        let beta = check(
+            "beta",
+            self.beta.unwrap_or_default(),
+            "(0, inf) 1/Pa",
+            |b| b > 0.0,
+        )?;
         let permeability = check(
             "permeability",
             self.permeability.unwrap_or_default(),

@@ -169,11 +169,7 @@ impl WallReport {
                     Limit::Drained => Regime::Drained,
                     Limit::Undrained => Regime::Undrained,
                 };
-                (
-                    regime,
-                    forced,
-                    format!("{}: forced by poro_regime", times),
-                )
+                (regime, forced, format!("{}: forced by poro_regime", times))
             }
         };
         let kappa_factor = match used {

@@ -11,6 +11,8 @@
 //! (end of section IV B), no flow inside a poroelastic wall `k h_s << delta^3`
 //! and `1/beta >> mu` (section V), `Delta_c1 < 1` for the threshold (tresh).
 
+use crate::closed_form;
+use crate::params::Params;
 use serde::Serialize;
 
 /// Threshold used for every "`<< 1`".
@@ -75,10 +77,8 @@ impl Check {
 /// Inputs of the validity checks (all dimensionless, already computed).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct CheckInputs {
-    pub epsilon: f64,
-    pub kappa: f64,
-    pub xi: f64,
-    pub alpha: f64,
+    /// The dimensionless parameters (kappa after the poroelastic factor).
+    pub params: Params,
     /// `h_s / sqrt(r delta_0)`.
     pub thin_layer: f64,
     /// `Re eps`, `Re = rho_fluid sqrt(r delta_0) c / eta`.
@@ -91,29 +91,31 @@ pub(crate) struct CheckInputs {
     pub poro: Option<(f64, f64, f64, f64)>,
 }
 
-/// Steady sliding (ssv), (ssh): `(U_inf, Delta_inf)`, defined for
-/// `0 < alpha < pi/2` and `kappa > 0`.
-pub(crate) fn steady_sliding(alpha: f64, xi: f64, kappa: f64, eps: f64) -> Option<(f64, f64)> {
-    let (s, c) = alpha.sin_cos();
-    if kappa <= 0.0 || s <= 0.0 || c <= 1e-12 {
-        return None;
-    }
-    let u = 3f64.powf(1.4) / 2f64.powf(2.5) * kappa.powf(0.2) * s.powf(1.4)
-        / (xi.powf(1.2) * eps.powf(0.7) * c.powf(0.2));
-    let d = 3f64.powf(0.8) / 4.0 * kappa.powf(0.4) * s.powf(0.8)
-        / (xi.powf(0.4) * eps.powf(0.4) * c.powf(0.4));
-    Some((u, d))
+/// Steady sliding (ssv), (ssh): `(U_inf, Delta_inf)`, when it exists.
+pub(crate) fn steady_sliding(p: &Params) -> Option<(f64, f64)> {
+    Some((closed_form::u_inf(p)?, closed_form::delta_inf(p)?))
 }
 
 /// The largest critical height (crit), `Delta_c1 = (15 kappa xi / 8)^(2/7)`.
-pub(crate) fn delta_c1(kappa: f64, xi: f64) -> f64 {
-    (15.0 * kappa * xi / 8.0).powf(2.0 / 7.0)
+pub(crate) fn delta_c1(p: &Params) -> f64 {
+    closed_form::paper_critical_heights(p).delta_c1
 }
 
 pub(crate) fn checks(i: &CheckInputs) -> Vec<Check> {
+    let p = &i.params;
     let mut v = vec![
-        Check::new("epsilon", "lubrication gap epsilon = delta0 / r << 1", i.epsilon, SMALL),
-        Check::new("kappa", "small wall deflection, kappa << 1", i.kappa, SMALL),
+        Check::new(
+            "epsilon",
+            "lubrication gap epsilon = delta0 / r << 1",
+            p.epsilon(),
+            SMALL,
+        ),
+        Check::new(
+            "kappa",
+            "small wall deflection, kappa << 1",
+            p.kappa(),
+            SMALL,
+        ),
         Check::new(
             "thin_layer",
             "thin local wall h_s / sqrt(r delta0) << 1 (locel)",
@@ -129,28 +131,28 @@ pub(crate) fn checks(i: &CheckInputs) -> Vec<Check> {
         Check::new(
             "particle_vs_fluid_inertia",
             "fluid inertia over particle inertia (rho_fluid / rho) eps^(3/2) << 1",
-            i.density_ratio * i.epsilon.powf(1.5),
+            i.density_ratio * p.epsilon().powf(1.5),
             SMALL,
         ),
     ];
-    if i.kappa > 0.0 {
+    if p.kappa() > 0.0 {
         v.push(Check::new(
             "effective_mass",
             "positive normal effective mass at start, Delta_c1 = (15 kappa xi / 8)^(2/7) < 1 \
              (crit); also assumed by the threshold (tresh)",
-            delta_c1(i.kappa, i.xi),
+            delta_c1(p),
             1.0,
         ));
     }
-    if let Some((u_inf, d_inf)) = steady_sliding(i.alpha, i.xi, i.kappa, i.epsilon) {
+    if let Some((u_inf, d_inf)) = steady_sliding(p) {
         v.push(Check::new(
             "steady_sliding_mass",
             "steady sliding height above the critical one, Delta_c1 / Delta_inf < 1 (below \
              Delta_c1 the normal effective mass is negative and (tdirect) cannot settle there)",
-            delta_c1(i.kappa, i.xi) / d_inf,
+            delta_c1(p) / d_inf,
             1.0,
         ));
-        let bound = (i.alpha.cos() / (i.kappa * i.xi * i.epsilon.powf(3.5))).sqrt();
+        let bound = closed_form::u_inf_lubrication_bound(p).unwrap_or(f64::INFINITY);
         v.push(Check::new(
             "lubrication_loss",
             "steady sliding keeps the lubrication gap, U_inf / sqrt(cos alpha / (kappa xi \
