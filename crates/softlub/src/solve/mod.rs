@@ -19,3 +19,6 @@ mod dop853_tableau;
 mod run;
 
 pub use run::{run, Run, Shape, DEFLECTION_WARN};
+
+#[cfg(test)]
+mod tests;
