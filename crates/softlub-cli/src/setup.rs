@@ -119,11 +119,17 @@ impl Config {
     }
 
     /// Overlay `other` on `self` (values in `other` win).
+    /// An angle given in `other` (in either unit) replaces both angle keys of `self`.
     pub fn overlay(self, o: Config) -> Config {
+        let angle_given = o.alpha.is_some() || o.alpha_deg.is_some();
         Config {
             preset: o.preset.or(self.preset),
-            alpha: o.alpha.or(self.alpha),
-            alpha_deg: o.alpha_deg.or(self.alpha_deg),
+            alpha: if angle_given { o.alpha } else { self.alpha },
+            alpha_deg: if angle_given {
+                o.alpha_deg
+            } else {
+                self.alpha_deg
+            },
             xi: o.xi.or(self.xi),
             kappa: o.kappa.or(self.kappa),
             epsilon: o.epsilon.or(self.epsilon),

@@ -1,0 +1,176 @@
+//! The command-line contract of `softlub run` and `softlub predict` (issue 2).
+
+use serde_json::Value;
+use std::process::Command;
+
+fn softlub(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_softlub"))
+        .args(args)
+        .output()
+        .expect("run softlub");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn json(args: &[&str]) -> Value {
+    let (code, out, err) = softlub(args);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+#[test]
+fn run_json_summary_has_the_contract_keys() {
+    let v = json(&["run", "--preset", "fig5-slow", "--json"]);
+    assert_eq!(v["model"], "asymptotic");
+    assert_eq!(v["stop"]["reason"], "singularity");
+    assert_eq!(v["stop"]["block"], "normal");
+    assert_eq!(v["stop"]["kind"], "crash");
+    let h = v["stop"]["height"].as_f64().unwrap();
+    assert!((h - (15.0f64 * 0.1 / 8.0).powf(2.0 / 7.0)).abs() < 1e-12);
+    for k in [
+        "t",
+        "delta",
+        "x_g",
+        "theta",
+        "delta_dot",
+        "x_g_dot",
+        "theta_dot",
+    ] {
+        assert!(v["final"][k].is_number(), "final.{k}");
+    }
+    for k in ["u_c", "u_inf", "delta_inf"] {
+        assert!(v["predictions"][k].is_number(), "predictions.{k}");
+    }
+    assert!(v["stats"]["steps"].as_u64().unwrap() > 10);
+    assert!(v["stats"]["rhs_evals"].as_u64().unwrap() > 100);
+    assert!(v["warnings"].is_array());
+    assert!(v["singular_heights"].as_array().unwrap().len() == 2);
+    assert_eq!(v["params"]["xi"], 1.0);
+    assert_eq!(v["initial"]["x_g_dot"], 2.1);
+
+    let fast = json(&["run", "--preset", "fig5-fast", "--json"]);
+    assert_eq!(fast["stop"]["kind"], "while_sliding");
+    let rigid = json(&["run", "--preset", "fig4-rigid", "--json"]);
+    assert_eq!(rigid["model"], "rigid");
+    assert_eq!(rigid["stop"]["reason"], "end_time");
+}
+
+#[test]
+fn flags_override_config_which_overrides_preset() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("c.toml");
+    std::fs::write(
+        &cfg,
+        "preset = \"fig5-slow\"\nx_dot0 = 2.5\nalpha_deg = 30.0\nt_end = 3.0\n",
+    )
+    .unwrap();
+    let c = cfg.to_str().unwrap();
+    let v = json(&["run", "--config", c, "--json"]);
+    assert_eq!(v["initial"]["x_g_dot"], 2.5);
+    assert!((v["params"]["alpha_deg"].as_f64().unwrap() - 30.0).abs() < 1e-12);
+    assert_eq!(v["options"]["t_end"], 3.0);
+    let v = json(&[
+        "run", "--config", c, "--x-dot0", "1.0", "--alpha", "0.5", "--json",
+    ]);
+    assert_eq!(v["initial"]["x_g_dot"], 1.0);
+    // A flag angle in radians replaces the file's angle in degrees.
+    assert_eq!(v["params"]["alpha"], 0.5);
+    // alpha and alpha_deg together: the flag pair conflicts even if the file set one.
+    let (code, _, _) = softlub(&["run", "--alpha", "0.5", "--alpha-deg", "10"]);
+    assert_eq!(code, 2);
+}
+
+#[test]
+fn csv_has_named_columns_and_one_row_per_sample() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t.csv");
+    let (code, _, err) = softlub(&[
+        "run",
+        "--preset",
+        "fig4",
+        "--samples",
+        "11",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,delta,x_g,theta,delta_dot,x_g_dot,theta_dot,m_z,one_minus_3a,deflection_ratio"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    // Fig. 4 crashes at T ≈ 0.82 < 2: samples 0, 0.2, ..., 0.8, then the stop.
+    assert_eq!(rows.len(), 6);
+    assert!(rows
+        .iter()
+        .all(|r| r.len() == 10 && r.iter().all(|x| x.is_finite())));
+    assert!((rows[5][0] - 0.8185).abs() < 1e-3);
+    assert!(!text.contains("NaN") && !text.contains("inf"));
+}
+
+#[test]
+fn predict_json_names_every_closed_form() {
+    let v = json(&["predict", "--preset", "fig2", "--json"]);
+    assert!((v["delta_eq"].as_f64().unwrap() - 0.74).abs() < 0.005);
+    assert!((v["decay_time"].as_f64().unwrap() - 6.4).abs() < 0.05);
+    let v = json(&["predict", "--preset", "fig7", "--json"]);
+    assert!((v["u_c"].as_f64().unwrap() - 2.30).abs() < 0.005);
+    assert!((v["u_inf"].as_f64().unwrap() - 1.72).abs() < 0.005);
+    assert!((v["delta_inf"].as_f64().unwrap() - 0.524).abs() < 0.0005);
+    for k in [
+        "delta_c1",
+        "delta_c2",
+        "delta_c3",
+        "singular_height_normal",
+        "singular_height_tangential",
+    ] {
+        assert!(v[k].is_number(), "{k}");
+    }
+    // Horizontal wall: no terminal state, reported as null, never NaN.
+    let v = json(&["predict", "--preset", "fig3", "--json"]);
+    assert!(v["u_inf"].is_null() && v["delta_inf"].is_null());
+}
+
+/// Snapshot of the one-line messages for bad input (exit code 2, nothing on stdout).
+#[test]
+fn bad_input_messages() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["run", "--xi", "0"], "error: invalid xi = 0: allowed range is (0, inf)\n"),
+        (&["run", "--kappa", "-0.1"], "error: invalid kappa = -0.1: allowed range is [0, inf)\n"),
+        (&["run", "--epsilon", "1.5"], "error: invalid epsilon = 1.5: allowed range is (0, 1)\n"),
+        (&["run", "--alpha", "2"], "error: invalid alpha = 2: allowed range is [0, pi/2] radians\n"),
+        (&["run", "--alpha-deg", "95"], "error: invalid alpha_deg = 95: allowed range is [0, 90] degrees\n"),
+        (&["run", "--delta0", "0"], "error: invalid delta0 = 0: allowed range is (0, inf)\n"),
+        (&["run", "--xi", "NaN"], "error: invalid xi = NaN: allowed range is (0, inf)\n"),
+        (&["run", "--t-end", "-1"], "error: invalid t_end = -1: allowed range is (0, inf)\n"),
+        (&["run", "--rtol", "0"], "error: invalid rtol = 0: allowed range is [1e-14, 1)\n"),
+        (&["run", "--x-dot0", "inf"], "error: invalid x_dot0 = inf: allowed range is finite\n"),
+        (
+            &["run", "--preset", "fig9"],
+            "error: unknown preset \"fig9\": expected one of fig2, fig3, fig3-nospin, fig4, fig4-rigid, fig5-slow, fig5-fast, fig6, fig7\n",
+        ),
+    ];
+    for (args, msg) in cases {
+        let (code, out, err) = softlub(args);
+        assert_eq!(code, 2, "{args:?}");
+        assert_eq!(out, "", "{args:?}");
+        assert_eq!(&err, msg, "{args:?}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("bad.toml");
+    std::fs::write(&cfg, "xi = 1.0\nx_dot = 2.0\n").unwrap();
+    let (code, _, err) = softlub(&["run", "--config", cfg.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("error: ") && err.contains("unknown field `x_dot`"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1);
+}
