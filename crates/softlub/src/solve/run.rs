@@ -162,7 +162,8 @@ pub fn run<M: Model + ?Sized>(
                 max_steps: opts.max_steps,
             });
         }
-        if let Err(e) = ode.step(&mut rhs, opts.t_end, f64::INFINITY) {
+        let h_max = approach_limit(&sides, floor, ode.y(), ode.f());
+        if let Err(e) = ode.step(&mut rhs, opts.t_end, h_max) {
             // A step-size collapse next to a singular height or the floor is
             // that event: either reached to round-off, or a finite-time
             // blow-up of the velocities on the way into it (the tangential
@@ -238,6 +239,32 @@ pub fn run<M: Model + ?Sized>(
             return finish(samples, stop, rec, ode.counters);
         }
     }
+}
+
+/// Largest step that keeps the next step short of the nearest barrier
+/// (singular height or floor): a tenth of the predicted time to reach it from the
+/// current gap, velocity and acceleration. Approaching a barrier, steps then
+/// shrink geometrically instead of being refused stage by stage.
+fn approach_limit(sides: &[(SingularHeight, f64)], floor: f64, y: &[f64; 6], f: &[f64; 6]) -> f64 {
+    let time_to = |dist: f64, v: f64, a: f64| -> f64 {
+        // dist > 0; v, a: speed and acceleration towards the barrier.
+        if a > 0.0 {
+            (2.0 * dist) / (v + (v * v + 2.0 * a * dist).sqrt()).max(f64::MIN_POSITIVE)
+        } else if v > 0.0 {
+            dist / v
+        } else {
+            f64::INFINITY
+        }
+    };
+    let mut t = time_to(y[0] - floor, -y[3], -f[3]);
+    for (s, side) in sides {
+        t = t.min(time_to(
+            side * (y[0] - s.height),
+            -side * y[3],
+            -side * f[3],
+        ));
+    }
+    0.1 * t
 }
 
 /// Push the samples due up to `t_max`.
