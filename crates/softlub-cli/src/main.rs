@@ -1,21 +1,29 @@
-//! The `softlub` command line.
+//! `softlub`: the command-line interface.
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod cmd_predict;
+mod cmd_run;
 mod cmd_units;
+mod io;
+mod setup;
 
-/// Soft-lubrication dynamics of a heavy cylinder near a compliant wall
+/// Soft-lubrication dynamics of a cylinder near a compliant wall
 /// (Salez & Mahadevan, J. Fluid Mech. 2015).
-#[derive(Debug, Parser)]
-#[command(name = "softlub", version)]
+#[derive(Parser)]
+#[command(name = "softlub", version, about, long_about = None)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
 
-#[derive(Debug, Subcommand)]
+#[derive(Subcommand)]
 enum Command {
+    /// Integrate one trajectory and report why it stopped.
+    Run(cmd_run::RunArgs),
+    /// Print every closed-form prediction of the paper for the parameters.
+    Predict(cmd_predict::PredictArgs),
     /// SI inputs to epsilon, xi, kappa, scales, wall regime and validity checks.
     Units(cmd_units::UnitsArgs),
 }
@@ -23,13 +31,16 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Run(a) => cmd_run::run(a),
+        Command::Predict(a) => cmd_predict::run(a),
         Command::Units(a) => cmd_units::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            let msg = format!("{e:#}").replace('\n', " ");
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
         }
     }
 }
