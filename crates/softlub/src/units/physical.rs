@@ -227,6 +227,61 @@ fn given(pairs: &[(&'static str, bool)]) -> Vec<&'static str> {
 }
 
 impl PhysicalInput {
+    /// Overlay `other` on `self`, field by field, values in `other` winning
+    /// (config file, then flags). Alternatives are replaced as a group: an
+    /// angle in `other` (either unit) replaces both angle keys of `self`; an
+    /// elasticity form in `other` (`mu`/`lambda` or `young`/`poisson`) drops
+    /// the other form from `self`, so `--mu 1e5 --lambda 2e5` over a config with
+    /// `young`/`poisson` is not an inconsistency.
+    ///
+    /// # Example
+    /// ```
+    /// use softlub::units::PhysicalInput;
+    /// let file = PhysicalInput { young: Some(1e6), poisson: Some(0.3), alpha_deg: Some(30.0), ..Default::default() };
+    /// let flags = PhysicalInput { mu: Some(4e5), lambda: Some(6e5), alpha: Some(0.1), ..Default::default() };
+    /// let m = file.overlay(flags);
+    /// assert_eq!((m.young, m.poisson, m.mu, m.alpha_deg, m.alpha), (None, None, Some(4e5), None, Some(0.1)));
+    /// ```
+    pub fn overlay(self, o: PhysicalInput) -> PhysicalInput {
+        let angle = o.alpha.is_some() || o.alpha_deg.is_some();
+        let lame = o.mu.is_some() || o.lambda.is_some();
+        let eng = o.young.is_some() || o.poisson.is_some();
+        let pick = |mine: Option<f64>, theirs: Option<f64>, drop: bool| {
+            if drop {
+                theirs
+            } else {
+                theirs.or(mine)
+            }
+        };
+        PhysicalInput {
+            r: o.r.or(self.r),
+            rho: o.rho.or(self.rho),
+            rho_fluid: o.rho_fluid.or(self.rho_fluid),
+            eta: o.eta.or(self.eta),
+            g: o.g.or(self.g),
+            h_s: o.h_s.or(self.h_s),
+            mu: pick(self.mu, o.mu, eng),
+            lambda: pick(self.lambda, o.lambda, eng),
+            young: pick(self.young, o.young, lame),
+            poisson: pick(self.poisson, o.poisson, lame),
+            delta0: o.delta0.or(self.delta0),
+            alpha: pick(self.alpha, o.alpha, angle),
+            alpha_deg: pick(self.alpha_deg, o.alpha_deg, angle),
+            delta_dot0_si: o.delta_dot0_si.or(self.delta_dot0_si),
+            x_dot0_si: o.x_dot0_si.or(self.x_dot0_si),
+            theta_dot0_si: o.theta_dot0_si.or(self.theta_dot0_si),
+            phi: o.phi.or(self.phi),
+            beta: o.beta.or(self.beta),
+            permeability: o.permeability.or(self.permeability),
+            poro_regime: o.poro_regime.or(self.poro_regime),
+        }
+    }
+
+    /// Whether no field is set (e.g. no SI flag given on the command line).
+    pub fn is_empty(&self) -> bool {
+        *self == PhysicalInput::default()
+    }
+
     /// Check every input and resolve defaults and alternatives.
     ///
     /// # Errors

@@ -667,3 +667,28 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn overlay_replaces_alternatives_as_groups() {
+    let file = steel(); // young + poisson, alpha_deg
+    let flags = PhysicalInput {
+        mu: Some(4e5),
+        lambda: Some(6e5),
+        alpha: Some(0.2),
+        r: Some(0.02),
+        ..Default::default()
+    };
+    let m = file.clone().overlay(flags);
+    assert_eq!((m.young, m.poisson, m.alpha_deg), (None, None, None));
+    assert_eq!((m.mu, m.lambda, m.alpha, m.r), (Some(4e5), Some(6e5), Some(0.2), Some(0.02)));
+    assert_eq!(m.eta, file.eta);
+    Conversion::new(&m).unwrap();
+    // One key of a pair combines with the file's other key.
+    let m = file.clone().overlay(PhysicalInput {
+        poisson: Some(0.4),
+        ..Default::default()
+    });
+    assert_eq!((m.young, m.poisson), (Some(1e6), Some(0.4)));
+    assert!(PhysicalInput::default().is_empty() && !file.is_empty());
+    assert_eq!(file.clone().overlay(PhysicalInput::default()), file);
+}
