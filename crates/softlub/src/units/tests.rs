@@ -680,7 +680,10 @@ fn overlay_replaces_alternatives_as_groups() {
     };
     let m = file.clone().overlay(flags);
     assert_eq!((m.young, m.poisson, m.alpha_deg), (None, None, None));
-    assert_eq!((m.mu, m.lambda, m.alpha, m.r), (Some(4e5), Some(6e5), Some(0.2), Some(0.02)));
+    assert_eq!(
+        (m.mu, m.lambda, m.alpha, m.r),
+        (Some(4e5), Some(6e5), Some(0.2), Some(0.02))
+    );
     assert_eq!(m.eta, file.eta);
     Conversion::new(&m).unwrap();
     // One key of a pair combines with the file's other key.
@@ -691,4 +694,28 @@ fn overlay_replaces_alternatives_as_groups() {
     assert_eq!((m.young, m.poisson), (Some(1e6), Some(0.4)));
     assert!(PhysicalInput::default().is_empty() && !file.is_empty());
     assert_eq!(file.clone().overlay(PhysicalInput::default()), file);
+}
+
+/// docs/units.md: Delta_c1 / Delta_inf scales as
+/// kappa^(-4/35) xi^(24/35) eps^(2/5) cos^(2/5)(alpha) / sin^(4/5)(alpha).
+#[test]
+fn steady_state_below_critical_height_scaling() {
+    let ratio = |a: f64, xi: f64, k: f64, e: f64| {
+        let p = Params::new(a, xi, k, e).unwrap();
+        validity::delta_c1(&p) / crate::closed_form::delta_inf(&p).unwrap()
+    };
+    let law = |a: f64, xi: f64, k: f64, e: f64| {
+        k.powf(-4.0 / 35.0) * xi.powf(24.0 / 35.0) * e.powf(0.4) * a.cos().powf(0.4)
+            / a.sin().powf(0.8)
+    };
+    let base = (FRAC_PI_4, 1.0, 0.1, 0.1);
+    // Fig. 7: Delta_inf = 0.524 < Delta_c1 = 0.620 (physics notes section 2).
+    close(ratio(base.0, base.1, base.2, base.3), 0.6203 / 0.5241, 1e-3);
+    for (a, xi, k, e) in [(0.3, 5.0, 0.02, 0.01), (1.2, 0.1, 0.5, 0.3)] {
+        close(
+            ratio(a, xi, k, e) / ratio(base.0, base.1, base.2, base.3),
+            law(a, xi, k, e) / law(base.0, base.1, base.2, base.3),
+            1e-12,
+        );
+    }
 }
