@@ -21,6 +21,14 @@ pub struct RunArgs {
     /// Print a JSON summary on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Write the rigid-wall pressure P0(X) (Eq. tiltpres), the wall deflection
+    /// -kappa P0 and the gap H = Delta + (X - X_G)^2 + kappa P0 to this CSV file,
+    /// at the sample times nearest to `--pressure-times`.
+    #[arg(long)]
+    pub pressure_out: Option<PathBuf>,
+    /// Times for `--pressure-out` (comma separated; default: 5 times spread over the run).
+    #[arg(long, value_delimiter = ',')]
+    pub pressure_times: Option<Vec<f64>>,
 }
 
 /// Integrate the model chosen in `setup`.
@@ -206,12 +214,50 @@ pub fn human(setup: &Setup, r: &Run) -> String {
     s
 }
 
+/// Pressure and deflection profiles at the samples nearest to `times`, on
+/// `s = X - X_G` in `[-6 sqrt(Delta), 6 sqrt(Delta)]` (401 points).
+pub fn pressure_csv(r: &Run, times: Option<&[f64]>) -> String {
+    let samples = &r.trajectory.samples;
+    let t_stop = r.trajectory.stop.t;
+    let wanted: Vec<f64> = match times {
+        Some(ts) => ts.to_vec(),
+        None => (0..5).map(|i| t_stop * i as f64 / 4.0).collect(),
+    };
+    let kappa = r.trajectory.params.kappa();
+    let mut out = String::from("t,x,s,p0,deflection,gap\n");
+    for t in wanted {
+        let Some(smp) = samples
+            .iter()
+            .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+        else {
+            continue;
+        };
+        let st = &smp.state;
+        let half = 6.0 * st.delta.sqrt();
+        for i in 0..=400 {
+            let s = -half + 2.0 * half * i as f64 / 400.0;
+            let x = st.x_g + s;
+            let p = softlub::pressure::p0(st, x);
+            let row = [smp.t, x, s, p, -kappa * p, st.delta + s * s + kappa * p];
+            out.push_str(&row.map(num).join(","));
+            out.push('\n');
+        }
+    }
+    out
+}
+
 /// Entry point of `softlub run`.
 pub fn run(a: &RunArgs) -> Result<()> {
     let setup = a.params.setup()?;
     let r = integrate(&setup)?;
     if let Some(path) = &a.out {
         write_atomic(path, trajectory_csv(&r).as_bytes())?;
+    }
+    if let Some(path) = &a.pressure_out {
+        write_atomic(
+            path,
+            pressure_csv(&r, a.pressure_times.as_deref()).as_bytes(),
+        )?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary(&setup, &r))?);

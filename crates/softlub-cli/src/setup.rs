@@ -79,6 +79,10 @@ pub struct ParamArgs {
     /// Number of equally spaced output samples (default 1001).
     #[arg(long)]
     pub samples: Option<usize>,
+    /// Output times instead of equally spaced samples, comma separated
+    /// (increasing, within [0, t_end]).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub times: Option<Vec<f64>>,
     /// Model: asymptotic (default), rigid, order-reduced.
     #[arg(long, value_enum)]
     pub model: Option<ModelChoice>,
@@ -106,6 +110,7 @@ pub struct Config {
     pub atol: Option<f64>,
     pub contact_floor: Option<f64>,
     pub samples: Option<usize>,
+    pub times: Option<Vec<f64>>,
     pub model: Option<ModelChoice>,
 }
 
@@ -144,6 +149,7 @@ impl Config {
             atol: o.atol.or(self.atol),
             contact_floor: o.contact_floor.or(self.contact_floor),
             samples: o.samples.or(self.samples),
+            times: o.times.or(self.times),
             model: o.model.or(self.model),
         }
     }
@@ -169,6 +175,7 @@ impl From<&ParamArgs> for Config {
             atol: a.atol,
             contact_floor: a.contact_floor,
             samples: a.samples,
+            times: a.times.clone(),
             model: a.model,
         }
     }
@@ -239,7 +246,10 @@ impl Config {
             rtol: self.rtol.unwrap_or(d.rtol),
             atol: self.atol.unwrap_or(d.atol),
             contact_floor: self.contact_floor.unwrap_or(d.contact_floor),
-            output: Output::Uniform(self.samples.unwrap_or(1001)),
+            output: match &self.times {
+                Some(ts) => Output::Times(ts.clone()),
+                None => Output::Uniform(self.samples.unwrap_or(1001)),
+            },
             ..d
         };
         opts.validate()?;

@@ -382,8 +382,23 @@ fn fig7_terminal_state_is_a_saddle() {
     };
     let r = run(&m, init, &o).unwrap();
     let dev = |s: &Sample| (s.state.delta - d).abs() / d;
-    let t1 = r.trajectory.samples.iter().find(|s| dev(s) > 1e-8).unwrap().t;
-    let t2 = r.trajectory.samples.iter().find(|s| dev(s) > 1e-5).unwrap().t;
+    let t1 = r
+        .trajectory
+        .samples
+        .iter()
+        .find(|s| dev(s) > 1e-8)
+        .unwrap()
+        .t;
+    let t2 = r
+        .trajectory
+        .samples
+        .iter()
+        .find(|s| dev(s) > 1e-5)
+        .unwrap()
+        .t;
     let rate = (1e3f64).ln() / (t2 - t1);
-    assert!((rate - lplus).abs() / lplus < 0.05, "growth {rate} vs l+ {lplus}");
+    assert!(
+        (rate - lplus).abs() / lplus < 0.05,
+        "growth {rate} vs l+ {lplus}"
+    );
 }
