@@ -54,3 +54,58 @@ impl Model for OrderReduced {
         ]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Asymptotic;
+    use crate::params::{InitialState, State};
+    use crate::solve::{run, Output, SolveOptions};
+
+    /// Order reduction changes (tdirect) only at O(kappa^2): halving kappa
+    /// divides the difference between the two trajectories by about 4.
+    #[test]
+    fn agrees_with_tdirect_to_second_order_in_kappa() {
+        let diff = |kappa: f64| {
+            let p = Params::new(0.5, 1.0, kappa, 0.1).unwrap();
+            let init = InitialState::new(State {
+                // Delta ~ 2 keeps kappa xi / Delta^(7/2), the true expansion
+                // parameter, small.
+                delta: 2.0,
+                delta_dot: -0.2,
+                x_g_dot: 3.0,
+                theta_dot: 1.0,
+                ..State::default()
+            })
+            .unwrap();
+            let o = SolveOptions {
+                // Up to T = 1.5, Delta >= 1: later the cylinder approaches
+                // Delta_c1 and both models leave the regime kappa/Delta^(7/2) << 1.
+                t_end: 1.5,
+                output: Output::Uniform(16),
+                ..SolveOptions::default()
+            };
+            let a = run(&Asymptotic::new(p), init, &o).unwrap();
+            let b = run(&OrderReduced::new(p), init, &o).unwrap();
+            a.trajectory
+                .samples
+                .iter()
+                .zip(&b.trajectory.samples)
+                .map(|(x, y)| (x.state.delta - y.state.delta).abs())
+                .fold(0.0, f64::max)
+        };
+        let (d1, d2) = (diff(0.02), diff(0.01));
+        let ratio = d1 / d2;
+        assert!(
+            d1 > 0.0 && (ratio - 4.0).abs() < 0.4,
+            "{d1} {d2} ratio {ratio}"
+        );
+    }
+
+    /// No mass matrix: no singular heights.
+    #[test]
+    fn has_no_singular_heights() {
+        let p = crate::Preset::Fig4.case().params;
+        assert!(OrderReduced::new(p).singular_heights().is_empty());
+    }
+}
