@@ -221,9 +221,9 @@ fn kappa_matches_local_elastic_response() {
 }
 
 /// The paper's remark (section IV A): a metre-sized body gives a threshold of
-/// about 1 m/s. examples/metre-body-threshold.toml: r = 1 m, rho = 1010,
-/// rho_fluid = 1000, alpha = pi/4: u_c = sqrt(15 g r cos(alpha) rho*/rho)
-/// = sqrt(15 * 9.81 * 0.7071068 * 10/1010) = 1.01499 m/s.
+/// about 1 m/s. examples/metre-body-threshold.toml: r = 1 m, rho = 1160,
+/// rho_fluid = 1150, alpha = pi/4: u_c = sqrt(15 g r cos(alpha) rho*/rho)
+/// = sqrt(15 * 9.81 * 0.7071068 * 10/1160) = 0.9470952 m/s.
 #[test]
 fn metre_sized_body_threshold_is_about_one_metre_per_second() {
     let conv = Conversion::new(&example("metre-body-threshold.toml")).unwrap();
@@ -234,7 +234,7 @@ fn metre_sized_body_threshold_is_about_one_metre_per_second() {
         "u_c = {} m/s",
         th.u_c_si
     );
-    close(th.u_c_si, 1.01499043, 1e-7);
+    close(th.u_c_si, 0.9470952, 1e-7);
     // U_c c = sqrt(15 g r cos(alpha) rho*/rho), an equivalent closed form.
     let ph = conv.physical();
     close(
@@ -649,6 +649,11 @@ proptest! {
                 / (ph.r.powf(1.5) * p.epsilon().powf(2.5) * k_el * ph.rho.sqrt());
             prop_assert!(rel(m, ph.elasticity.unwrap().oedometric()) < 1e-12);
         }
+        // Fluid inertia against damping: xi Re eps = 6 (rho_fluid / rho) sqrt(eps),
+        // independent of size and viscosity (docs/units.md).
+        let re_eps = conv.check("fluid_inertia").unwrap().value;
+        let want = 6.0 * ph.rho_fluid / ph.rho * p.epsilon().sqrt();
+        prop_assert!((p.xi() * re_eps - want).abs() <= 1e-12 * want);
         prop_assert!(all_finite(&conv.summary()), "{:?}", conv.summary());
     }
 
@@ -718,4 +723,38 @@ fn steady_state_below_critical_height_scaling() {
             1e-12,
         );
     }
+}
+
+/// End to end in SI: the metre-sized example integrated with (tdirect).
+/// Bisection (20 halvings of [0.5, 1.5] u_c, done once) put the crash/slide
+/// transition at 0.943853 m/s = 0.99658 u_c (u_c = 0.947095 m/s): the paper's
+/// estimate (tresh) is within 0.4 % here. Below it the cylinder crashes at
+/// Delta_c1 after 0.064 s; above it, it slides to T = 200 (9.7 s).
+#[test]
+fn metre_sized_body_slides_above_the_si_threshold() {
+    use crate::model::Asymptotic;
+    use crate::solve::{run, SingularKind, SolveOptions, StopReason};
+    let base = example("metre-body-threshold.toml");
+    let uc = Conversion::new(&base).unwrap().threshold().unwrap().u_c_si;
+    let outcome = |v: f64| {
+        let input = PhysicalInput {
+            x_dot0_si: Some(v),
+            ..base.clone()
+        };
+        let conv = Conversion::new(&input).unwrap();
+        let opts = SolveOptions {
+            t_end: 200.0,
+            ..SolveOptions::default()
+        };
+        let r = run(&Asymptotic::new(conv.params()), conv.initial(), &opts).unwrap();
+        r.trajectory.stop.reason
+    };
+    assert!(matches!(
+        outcome(0.98 * uc),
+        StopReason::Singularity {
+            kind: SingularKind::Crash,
+            ..
+        }
+    ));
+    assert_eq!(outcome(1.02 * uc), StopReason::EndTime);
 }
