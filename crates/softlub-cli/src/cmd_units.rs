@@ -116,6 +116,10 @@ impl PhysicalArgs {
 /// Arguments of `softlub units`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct UnitsArgs {
+    /// Run config (TOML) whose `[physical]` table gives the experiment; the
+    /// flags below override its keys.
+    #[arg(long)]
+    pub config: Option<std::path::PathBuf>,
     /// The experiment in SI units.
     #[command(flatten)]
     pub physical: PhysicalArgs,
@@ -129,7 +133,12 @@ pub struct UnitsArgs {
 /// # Errors
 /// Invalid or inconsistent inputs (the library's message, naming the field).
 pub fn run(args: &UnitsArgs) -> anyhow::Result<()> {
-    let conv = Conversion::new(&args.physical.to_input()).context("softlub units")?;
+    let file = match &args.config {
+        Some(path) => load_physical(path)?,
+        None => PhysicalInput::default(),
+    };
+    let input = file.overlay(args.physical.to_input());
+    let conv = Conversion::new(&input).context("softlub units")?;
     let out = if args.json {
         serde_json::to_string_pretty(&conv.summary())? + "\n"
     } else {
@@ -139,6 +148,27 @@ pub fn run(args: &UnitsArgs) -> anyhow::Result<()> {
     let mut stdout = std::io::stdout().lock();
     stdout.write_all(out.as_bytes())?;
     Ok(())
+}
+
+/// The `[physical]` table of a TOML run config; other tables and keys are
+/// left to their owners.
+///
+/// # Errors
+/// Unreadable file, invalid TOML, no `[physical]` table, or an unknown or
+/// mistyped key in it (the message names the file).
+pub fn load_physical(path: &std::path::Path) -> anyhow::Result<PhysicalInput> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let one_line = |e: toml::de::Error| e.message().replace('\n', " ");
+    let table: toml::Table = toml::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), one_line(e)))?;
+    let physical = table
+        .get("physical")
+        .with_context(|| format!("{}: no [physical] table", path.display()))?;
+    physical
+        .clone()
+        .try_into()
+        .map_err(|e| anyhow::anyhow!("{}: [physical]: {}", path.display(), one_line(e)))
 }
 
 /// A number with 5 significant digits, plain in [1e-3, 1e5), else

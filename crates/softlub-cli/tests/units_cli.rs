@@ -239,3 +239,51 @@ fn bad_inputs_fail_with_one_line() {
          and lambda, or young and poisson, in Pa (or h_s = 0 for a rigid wall)\n"
     );
 }
+
+fn example(name: &str) -> String {
+    format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn config_file_then_flags() {
+    let path = example("metre-body-threshold.toml");
+    let (code, out, err) = softlub(&["--config", &path, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // u_c = sqrt(15 g r cos(pi/4) rho*/rho) = 0.9470952 m/s, see the example.
+    close(v["u_c_si"].as_f64().unwrap(), 0.9470952, 1e-7);
+    close(v["epsilon"].as_f64().unwrap(), 2e-4, 1e-12);
+    // A flag overrides the file; an angle flag replaces the file's angle.
+    let (code, out, err) = softlub(&["--config", &path, "--alpha-deg", "0", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    close(
+        v["u_c_si"].as_f64().unwrap(),
+        0.9470952 * 2f64.powf(0.25),
+        1e-7,
+    );
+    // Errors name the file.
+    let dir = std::env::temp_dir().join(format!("softlub-units-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "t_end = 1.0\n[physical]\nradius = 1.0\n").unwrap();
+    let (code, _, err) = softlub(&["--config", bad.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(
+        err.starts_with(&format!(
+            "error: {}: [physical]: unknown field `radius`",
+            bad.display()
+        )),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    let none = dir.join("none.toml");
+    std::fs::write(&none, "t_end = 1.0\n").unwrap();
+    let (code, _, err) = softlub(&["--config", none.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert_eq!(
+        err,
+        format!("error: {}: no [physical] table\n", none.display())
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
