@@ -1,4 +1,4 @@
-use super::{rigid_forcing, Model, SingularHeight};
+use super::{Model, SingularHeight};
 use crate::params::Params;
 use crate::solve::ModelKind;
 
@@ -21,15 +21,51 @@ use crate::solve::ModelKind;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Asymptotic {
     params: Params,
-    trig: (f64, f64),
+    c: Coefficients,
+}
+
+/// Constant factors of (tdirect), computed once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Coefficients {
+    xi: f64,
+    cos_a: f64,
+    /// `sqrt(eps/2) sin(alpha)`.
+    drive_x: f64,
+    /// `2 eps xi / 3`.
+    damp_x: f64,
+    /// `4 eps xi / 3`.
+    damp_t: f64,
+    /// `kappa xi / 4`.
+    kz: f64,
+    /// `kappa eps xi / 6`.
+    kx: f64,
+    /// `kappa eps xi / 3`.
+    kt: f64,
+    /// `(15/8) kappa xi`.
+    mz: f64,
+    /// `kappa eps xi / 12`.
+    a: f64,
 }
 
 impl Asymptotic {
     /// The asymptotic model for these parameters.
     pub fn new(params: Params) -> Self {
+        let (k, xi, eps) = (params.kappa(), params.xi(), params.epsilon());
+        let (sin_a, cos_a) = params.alpha().sin_cos();
         Self {
             params,
-            trig: params.alpha().sin_cos(),
+            c: Coefficients {
+                xi,
+                cos_a,
+                drive_x: (eps / 2.0).sqrt() * sin_a,
+                damp_x: 2.0 * eps * xi / 3.0,
+                damp_t: 4.0 * eps * xi / 3.0,
+                kz: k * xi / 4.0,
+                kx: k * eps * xi / 6.0,
+                kt: k * eps * xi / 3.0,
+                mz: 15.0 / 8.0 * k * xi,
+                a: k * eps * xi / 12.0,
+            },
         }
     }
 
@@ -41,6 +77,27 @@ impl Asymptotic {
     /// `a(Delta) = kappa eps xi / (12 Delta^(5/2))` of the tangential block.
     pub fn a(&self, delta: f64) -> f64 {
         a_coef(&self.params, delta)
+    }
+
+    /// Forcing `[f_z, f_x, f_theta]`, `m_z` and `a` at one state, sharing the
+    /// powers of Delta (one square root, two divisions).
+    #[inline(always)]
+    fn terms(&self, y: &[f64; 6]) -> ([f64; 3], f64, f64) {
+        let c = &self.c;
+        let (d, dd, xd, td) = (y[0], y[3], y[4], y[5]);
+        let sq = d.sqrt();
+        let inv_d = 1.0 / d;
+        let inv_sq = inv_d * sq; // 1/sqrt(D)
+        let d_m15 = inv_d * inv_sq; // D^(-3/2)
+        let d_m25 = d_m15 * inv_d;
+        let d_m35 = d_m25 * inv_d;
+        let slip = td - xd;
+        let f = [
+            -c.xi * dd * d_m15 - c.kz * (21.0 * dd * dd * inv_d - slip * slip) * d_m35 - c.cos_a,
+            -c.damp_x * xd * inv_sq - c.kx * dd * (4.75 * xd - td) * d_m35 + c.drive_x,
+            -c.damp_t * td * inv_sq - c.kt * dd * (4.75 * td - xd) * d_m35,
+        ];
+        (f, 1.0 - c.mz * d_m35, c.a * d_m25)
     }
 }
 
@@ -61,31 +118,17 @@ impl Model for Asymptotic {
     fn params(&self) -> &Params {
         &self.params
     }
-    #[inline]
     fn forcing(&self, y: &[f64; 6]) -> [f64; 3] {
-        let p = &self.params;
-        let [f_z0, f_x0, f_t0] = rigid_forcing(p, self.trig, y);
-        let (d, dd, xd, td) = (y[0], y[3], y[4], y[5]);
-        let d35 = d.powi(3) * d.sqrt();
-        let (k, xi, eps) = (p.kappa(), p.xi(), p.epsilon());
-        let slip = td - xd;
-        [
-            f_z0 - (k * xi / 4.0) * (21.0 * dd * dd / (d35 * d) - slip * slip / d35),
-            f_x0 - (k * eps * xi / 6.0) * (4.75 * dd * xd - dd * td) / d35,
-            f_t0 - (k * eps * xi / 3.0) * (4.75 * dd * td - dd * xd) / d35,
-        ]
+        self.terms(y).0
     }
     #[inline]
     fn accelerations(&self, y: &[f64; 6]) -> [f64; 3] {
-        let [f_z, f_x, f_t] = self.forcing(y);
-        let d = y[0];
-        let mz = m_z(&self.params, d);
-        let a = a_coef(&self.params, d);
-        let det_t = 1.0 - 3.0 * a;
+        let ([f_z, f_x, f_t], mz, a) = self.terms(y);
+        let inv_det_t = 1.0 / (1.0 - 3.0 * a);
         [
             f_z / mz,
-            ((1.0 - 2.0 * a) * f_x - a * f_t) / det_t,
-            ((1.0 - a) * f_t - 2.0 * a * f_x) / det_t,
+            ((1.0 - 2.0 * a) * f_x - a * f_t) * inv_det_t,
+            ((1.0 - a) * f_t - 2.0 * a * f_x) * inv_det_t,
         ]
     }
     fn singular_heights(&self) -> Vec<SingularHeight> {

@@ -13,7 +13,8 @@
 
 #![allow(clippy::needless_range_loop)] // index loops over small fixed arrays read like the formulas
 
-use super::dop853_tableau::{A, C, D, E3, E5};
+use super::dop853_stages::{error_terms, stage_state};
+use super::dop853_tableau::{C, D};
 use crate::error::{Error, Result};
 
 /// A right-hand side `dy/dt = f(t, y)` on `[f64; N]`.
@@ -30,6 +31,12 @@ impl<const N: usize, F: FnMut(f64, &[f64; N], &mut [f64; N]) -> bool> OdeRhs<N> 
 }
 
 const SAFETY: f64 = 0.9;
+
+/// `x^(-1/8)` with three square roots (cheaper than `powf`).
+#[inline]
+fn inv_eighth_root(x: f64) -> f64 {
+    1.0 / x.sqrt().sqrt().sqrt()
+}
 const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
 /// Step shrink factor when a stage leaves the domain.
@@ -183,49 +190,34 @@ impl<const N: usize> Dop853<N> {
     fn try_step(&mut self, rhs: &mut impl OdeRhs<N>, h: f64) -> Option<([f64; N], [f64; N])> {
         self.k[0] = self.f;
         for s in 1..12 {
-            let mut ys = self.y;
-            for (j, kj) in self.k.iter().enumerate().take(s) {
-                let a = A[s][j];
-                if a != 0.0 {
-                    for i in 0..N {
-                        ys[i] += h * a * kj[i];
-                    }
-                }
-            }
+            let ys = stage_state(s, &self.y, &self.k, h);
             let mut ks = [0.0; N];
             self.counters.rhs_evals += 1;
-            if !rhs.eval(self.t + C[s] * h, &ys, &mut ks) || ks.iter().any(|v| !v.is_finite()) {
+            // Non-finite stage values need no check here: they make the error
+            // norm NaN, which rejects the step.
+            if !rhs.eval(self.t + C[s] * h, &ys, &mut ks) {
                 return None;
             }
             self.k[s] = ks;
         }
-        let mut y_new = self.y;
-        for (j, kj) in self.k.iter().enumerate().take(12) {
-            let b = A[12][j];
-            if b != 0.0 {
-                for i in 0..N {
-                    y_new[i] += h * b * kj[i];
-                }
-            }
-        }
+        let y_new = stage_state(12, &self.y, &self.k, h);
         let mut f_new = [0.0; N];
         self.counters.rhs_evals += 1;
-        if !rhs.eval(self.t + h, &y_new, &mut f_new) || f_new.iter().any(|v| !v.is_finite()) {
+        if !rhs.eval(self.t + h, &y_new, &mut f_new)
+            || f_new.iter().chain(&y_new).any(|v| !v.is_finite())
+        {
             return None;
         }
         self.k[12] = f_new;
         Some((y_new, f_new))
     }
 
+    /// Hairer's error norm of the last trial step (NaN if a stage was not finite).
     fn error_norm(&self, h: f64, y_new: &[f64; N]) -> f64 {
         let (mut e5, mut e3) = (0.0, 0.0);
         for i in 0..N {
             let sc = self.scale(self.y[i], y_new[i]);
-            let (mut a5, mut a3) = (0.0, 0.0);
-            for j in 0..13 {
-                a5 += E5[j] * self.k[j][i];
-                a3 += E3[j] * self.k[j][i];
-            }
+            let (a5, a3) = error_terms(&self.k, i);
             e5 += (a5 / sc).powi(2);
             e3 += (a3 / sc).powi(2);
         }
@@ -266,7 +258,7 @@ impl<const N: usize> Dop853<N> {
                         let mut factor = if err == 0.0 {
                             MAX_FACTOR
                         } else {
-                            (SAFETY * err.powf(-1.0 / 8.0)).min(MAX_FACTOR)
+                            (SAFETY * inv_eighth_root(err)).min(MAX_FACTOR)
                         };
                         if rejected {
                             factor = factor.min(1.0);
@@ -286,7 +278,7 @@ impl<const N: usize> Dop853<N> {
                     }
                     self.counters.rejected += 1;
                     rejected = true;
-                    h = h_try * (SAFETY * err.powf(-1.0 / 8.0)).max(MIN_FACTOR);
+                    h = h_try * (SAFETY * inv_eighth_root(err)).max(MIN_FACTOR);
                 }
             }
         }
@@ -304,15 +296,7 @@ impl<const N: usize> Dop853<N> {
         // Stages 0..12 of the last accepted step are in k (k[12] = f_new).
         let mut ok = true;
         for s in 13..16 {
-            let mut ys = self.y_old;
-            for (j, kj) in self.k.iter().enumerate().take(s) {
-                let a = A[s][j];
-                if a != 0.0 {
-                    for i in 0..N {
-                        ys[i] += h * a * kj[i];
-                    }
-                }
-            }
+            let ys = stage_state(s, &self.y_old, &self.k, h);
             let mut ks = [0.0; N];
             self.counters.rhs_evals += 1;
             if !rhs.eval(self.t_old + C[s] * h, &ys, &mut ks) || ks.iter().any(|v| !v.is_finite()) {

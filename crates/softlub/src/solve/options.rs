@@ -26,8 +26,13 @@ pub struct SolveOptions {
     pub output: Output,
     /// Contact is reported when `Delta` falls to this floor. Default 0.
     pub contact_floor: f64,
-    /// A singular height counts as reached when `|Delta - Delta_c| / Delta_c`
-    /// falls below this. Default 1e-11.
+    /// A singular height (or the contact floor) counts as reached when the
+    /// predicted time to reach it, from the gap, its velocity and acceleration,
+    /// falls below this; the stop time is that prediction added to the time
+    /// reached. Default 1e-10.
+    pub arrival_tol: f64,
+    /// ... or when `|Delta - Delta_c| / Delta_c` falls below this (for slow
+    /// arrivals, e.g. capture while sliding). Default 1e-11.
     pub singular_rtol: f64,
     /// Maximum number of accepted steps. Default 2 x 10^6.
     pub max_steps: usize,
@@ -41,6 +46,7 @@ impl Default for SolveOptions {
             atol: 1e-12,
             output: Output::Uniform(1001),
             contact_floor: 0.0,
+            arrival_tol: 1e-10,
             singular_rtol: 1e-11,
             max_steps: 2_000_000,
         }
@@ -62,6 +68,9 @@ impl SolveOptions {
         check("atol", self.atol, "(0, inf)", |a| a > 0.0)?;
         check("contact_floor", self.contact_floor, "[0, inf)", |f| {
             f >= 0.0
+        })?;
+        check("arrival_tol", self.arrival_tol, "(0, 1e-3]", |s| {
+            s > 0.0 && s <= 1e-3
         })?;
         check("singular_rtol", self.singular_rtol, "(0, 1e-3]", |s| {
             s > 0.0 && s <= 1e-3

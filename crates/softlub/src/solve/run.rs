@@ -3,7 +3,9 @@
 
 use super::dop853::Dop853;
 use super::options::{Output, SolveOptions};
-use super::outcome::{Block, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning};
+use super::outcome::{
+    Block, Diagnostics, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning,
+};
 use crate::error::{Error, Result};
 use crate::model::{Model, SingularHeight};
 use crate::params::{InitialState, State};
@@ -216,15 +218,22 @@ pub fn run<M: Model + ?Sized>(
         }
         rec.observe(t, &y);
 
-        if let Some((s, _)) = sides
-            .iter()
-            .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < opts.singular_rtol)
-        {
-            return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
+        // Arrival at a barrier: predicted remaining time below arrival_tol,
+        // or relative distance below singular_rtol.
+        let f = *ode.f();
+        for (s, side) in &sides {
+            let dist = side * (y[0] - s.height);
+            let dt = time_to_barrier(dist, -side * y[3], -side * f[3]);
+            if dt < opts.arrival_tol || dist / s.height < opts.singular_rtol {
+                let stop = singular_stop(model, t + dt.min(opts.arrival_tol), &y, s);
+                return finish(samples, stop, rec, ode.counters);
+            }
         }
-        if y[0] - floor < contact_tol {
+        let dist = y[0] - floor;
+        let dt = time_to_barrier(dist, -y[3], -f[3]);
+        if dt < opts.arrival_tol || dist < contact_tol {
             let stop = Stop {
-                t,
+                t: t + dt.min(opts.arrival_tol),
                 reason: StopReason::Contact { floor },
                 state: State::from_array(&y),
             };
@@ -242,29 +251,34 @@ pub fn run<M: Model + ?Sized>(
 }
 
 /// Largest step that keeps the next step short of the nearest barrier
-/// (singular height or floor): a tenth of the predicted time to reach it from the
+/// (singular height or floor): a fifth of the predicted time to reach it from the
 /// current gap, velocity and acceleration. Approaching a barrier, steps then
 /// shrink geometrically instead of being refused stage by stage.
 fn approach_limit(sides: &[(SingularHeight, f64)], floor: f64, y: &[f64; 6], f: &[f64; 6]) -> f64 {
-    let time_to = |dist: f64, v: f64, a: f64| -> f64 {
-        // dist > 0; v, a: speed and acceleration towards the barrier.
-        if a > 0.0 {
-            (2.0 * dist) / (v + (v * v + 2.0 * a * dist).sqrt()).max(f64::MIN_POSITIVE)
-        } else if v > 0.0 {
-            dist / v
-        } else {
-            f64::INFINITY
-        }
-    };
-    let mut t = time_to(y[0] - floor, -y[3], -f[3]);
+    let mut t = time_to_barrier(y[0] - floor, -y[3], -f[3]);
     for (s, side) in sides {
-        t = t.min(time_to(
+        t = t.min(time_to_barrier(
             side * (y[0] - s.height),
             -side * y[3],
             -side * f[3],
         ));
     }
-    0.1 * t
+    APPROACH_FRACTION * t
+}
+
+/// Fraction of the predicted time to the nearest barrier a step may take.
+const APPROACH_FRACTION: f64 = 0.2;
+
+/// Predicted time to cover `dist > 0` at speed `v` and acceleration `a`
+/// towards the barrier (infinite if not approaching).
+fn time_to_barrier(dist: f64, v: f64, a: f64) -> f64 {
+    if a > 0.0 {
+        (2.0 * dist) / (v + (v * v + 2.0 * a * dist).sqrt()).max(f64::MIN_POSITIVE)
+    } else if v > 0.0 {
+        dist / v
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// Push the samples due up to `t_max`.
@@ -405,8 +419,20 @@ impl Recorder {
         if self.params.kappa() == 0.0 {
             return;
         }
+        if self.seen_negative_mass && self.seen_tangential && self.seen_deflection {
+            return;
+        }
         let st = State::from_array(y);
-        let dg = diagnostics(&self.params, &st);
+        let dg = if self.seen_deflection {
+            // Cheap part only: the deflection ratio needs max |P0|.
+            Diagnostics {
+                m_z: crate::model::asymptotic_m_z(&self.params, y[0]),
+                one_minus_3a: 1.0 - 3.0 * crate::model::asymptotic_a(&self.params, y[0]),
+                deflection_ratio: 0.0,
+            }
+        } else {
+            diagnostics(&self.params, &st)
+        };
         if self.has_mass_matrix && !self.seen_negative_mass && dg.m_z < 0.0 {
             self.seen_negative_mass = true;
             self.warnings.push(Warning {

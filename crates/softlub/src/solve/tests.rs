@@ -65,8 +65,9 @@ fn fig5_slow_crashes_and_fast_is_captured_while_sliding() {
     assert_eq!((b, k), (Block::Normal, SingularKind::Crash));
     assert!((h - dc1).abs() < 1e-15);
     let st = slow.trajectory.stop.state;
+    // The stop is declared when the predicted arrival is within arrival_tol.
     assert!(
-        (st.delta - dc1).abs() / dc1 < 1e-7,
+        (st.delta - dc1).abs() / dc1 < 1e-5,
         "{}",
         (st.delta - dc1) / dc1
     );
