@@ -758,3 +758,25 @@ fn metre_sized_body_slides_above_the_si_threshold() {
     ));
     assert_eq!(outcome(1.02 * uc), StopReason::EndTime);
 }
+
+#[test]
+fn vertical_and_horizontal_walls_stay_finite() {
+    for deg in [0.0, 90.0] {
+        let conv = Conversion::new(&PhysicalInput {
+            alpha_deg: Some(deg),
+            ..steel()
+        })
+        .unwrap();
+        assert!(all_finite(&conv.summary()), "{deg}: {:?}", conv.summary());
+        // No steady sliding on a horizontal or vertical wall (ssv needs 0 < alpha < pi/2).
+        assert!(conv.steady_sliding().is_none());
+        assert!(conv.check("lubrication_loss").is_none());
+    }
+    let vertical = Conversion::new(&PhysicalInput {
+        alpha_deg: Some(90.0),
+        ..steel()
+    })
+    .unwrap();
+    assert_eq!(vertical.params().alpha(), std::f64::consts::FRAC_PI_2);
+    assert!(vertical.threshold().unwrap().u_c_si < 1e-7);
+}
