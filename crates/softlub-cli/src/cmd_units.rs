@@ -270,6 +270,19 @@ pub fn table(conv: &Conversion) -> String {
             }
         );
     }
+    if let Some(th) = conv.threshold() {
+        let v = conv.physical().x_dot0;
+        if v != 0.0 && th.u_c_si > 0.0 {
+            let f = v.abs() / th.u_c_si;
+            let _ = writeln!(
+                o,
+                "                initial speed {} m/s = {} u_c: {} the threshold",
+                num(v),
+                num(f),
+                if f > 1.0 { "above" } else { "below" }
+            );
+        }
+    }
     if let Some(ss) = conv.steady_sliding() {
         let _ = writeln!(
             o,

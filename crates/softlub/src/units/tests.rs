@@ -780,3 +780,26 @@ fn vertical_and_horizontal_walls_stay_finite() {
     assert_eq!(vertical.params().alpha(), std::f64::consts::FRAC_PI_2);
     assert!(vertical.threshold().unwrap().u_c_si < 1e-7);
 }
+
+/// The elastohydrodynamic lift term of (tdirect), kappa xi X_G'^2 / (4 Delta^(7/2))
+/// in units of the buoyant weight m* g, is in SI
+/// L = (3 sqrt(2) pi / 4) eta^2 V^2 h_s r^(3/2) / ((2 mu + lambda) delta^(7/2))
+/// per unit length: the paper's scaling (section II) with its prefactor
+/// (docs/units.md). Checked on the steel case at delta = 0.8 delta_0, V = 0.7 m/s.
+#[test]
+fn lift_in_si() {
+    let conv = Conversion::new(&steel()).unwrap();
+    let ph = conv.physical();
+    let m = ph.elasticity.unwrap().oedometric();
+    let (delta, v) = (0.8 * ph.delta0, 0.7);
+    let lift_si = 3.0 * SQRT_2 * PI / 4.0 * ph.eta.powi(2) * v * v * ph.h_s * ph.r.powf(1.5)
+        / (m * delta.powf(3.5));
+    let p = conv.params();
+    let (cap_delta, u) = (
+        delta / conv.scales().gap,
+        v / conv.scales().tangential_velocity,
+    );
+    let weight = PI * ph.r * ph.r * ph.rho_star() * ph.g;
+    let lift = p.kappa() * p.xi() * u * u / (4.0 * cap_delta.powf(3.5)) * weight;
+    close(lift_si, lift, 1e-12);
+}
