@@ -21,6 +21,10 @@ pub struct RunArgs {
     /// Print a JSON summary on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Units of the `--out` trajectory: `dimensionless` (default) or `si`
+    /// (seconds, metres, m/s, rad/s; needs a `[physical]` table in the config).
+    #[arg(long, value_enum, default_value = "dimensionless")]
+    pub units: Units,
     /// Write the rigid-wall pressure P0(X) (Eq. tiltpres), the wall deflection
     /// -kappa P0 and the gap H = Delta + (X - X_G)^2 + kappa P0 to this CSV file,
     /// at the sample times nearest to `--pressure-times`.
@@ -29,6 +33,15 @@ pub struct RunArgs {
     /// Times for `--pressure-out` (comma separated; default: 5 times spread over the run).
     #[arg(long, value_delimiter = ',')]
     pub pressure_times: Option<Vec<f64>>,
+}
+
+/// Units of the written trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Units {
+    /// The paper's scaled variables.
+    Dimensionless,
+    /// SI units, from the `[physical]` table.
+    Si,
 }
 
 /// Integrate the model chosen in `setup`.
@@ -59,25 +72,37 @@ pub const CSV_COLUMNS: [&str; 10] = [
     "deflection_ratio",
 ];
 
-/// The trajectory as CSV text.
-pub fn trajectory_csv(r: &Run) -> String {
-    let mut s = CSV_COLUMNS.join(",");
+/// The trajectory as CSV text, dimensionless or (with a conversion) in SI
+/// units; the diagnostics columns are dimensionless either way.
+pub fn trajectory_csv(r: &Run, si: Option<&softlub::units::Conversion>) -> String {
+    let mut s = match si {
+        Some(_) => softlub::units::SI_COLUMNS
+            .iter()
+            .chain(&CSV_COLUMNS[7..])
+            .copied()
+            .collect::<Vec<_>>()
+            .join(","),
+        None => CSV_COLUMNS.join(","),
+    };
     s.push('\n');
     for x in &r.trajectory.samples {
         let st = &x.state;
-        let row = [
-            x.t,
-            st.delta,
-            st.x_g,
-            st.theta,
-            st.delta_dot,
-            st.x_g_dot,
-            st.theta_dot,
-            x.diag.m_z,
-            x.diag.one_minus_3a,
-            x.diag.deflection_ratio,
-        ];
-        s.push_str(&row.map(num).join(","));
+        let head: [f64; 7] = match si {
+            Some(c) => c.state_to_si(x.t, st).to_array(),
+            None => [
+                x.t,
+                st.delta,
+                st.x_g,
+                st.theta,
+                st.delta_dot,
+                st.x_g_dot,
+                st.theta_dot,
+            ],
+        };
+        let row =
+            head.into_iter()
+                .chain([x.diag.m_z, x.diag.one_minus_3a, x.diag.deflection_ratio]);
+        s.push_str(&row.map(num).collect::<Vec<_>>().join(","));
         s.push('\n');
     }
     s
@@ -117,7 +142,7 @@ pub fn summary(setup: &Setup, r: &Run) -> Value {
         stop["threshold"] = jnum(threshold);
     }
     let opt = |x: Option<f64>| x.map(jnum).unwrap_or(Value::Null);
-    json!({
+    let mut out = json!({
         "softlub_version": env!("CARGO_PKG_VERSION"),
         "model": t.model.name(),
         "preset": setup.preset.map(|p| p.name()),
@@ -159,7 +184,34 @@ pub fn summary(setup: &Setup, r: &Run) -> Value {
             "steps": t.stats.steps, "rejected": t.stats.rejected,
             "rhs_evals": t.stats.rhs_evals, "jac_evals": t.stats.jac_evals,
         },
-    })
+    });
+    if let Some(c) = &setup.conversion {
+        let fin = c.state_to_si(t.stop.t, f);
+        let names = softlub::units::SI_COLUMNS;
+        let vals = fin.to_array();
+        let mut final_si = serde_json::Map::new();
+        for (k, v) in names.iter().zip(vals) {
+            final_si.insert((*k).to_string(), jnum(v));
+        }
+        out["si"] = json!({
+            "conversion": c.summary(),
+            "stop_t_s": jnum(c.scales().time_to_si(t.stop.t)),
+            "final": final_si,
+        });
+        if let StopReason::Singularity { height, .. } = t.stop.reason {
+            out["si"]["stop_height_m"] = jnum(
+                c.state_to_si(
+                    0.0,
+                    &softlub::State {
+                        delta: height,
+                        ..*f
+                    },
+                )
+                .delta_m,
+            );
+        }
+    }
+    out
 }
 
 /// Human-readable one-screen summary.
@@ -250,8 +302,14 @@ pub fn pressure_csv(r: &Run, times: Option<&[f64]>) -> String {
 pub fn run(a: &RunArgs) -> Result<()> {
     let setup = a.params.setup()?;
     let r = integrate(&setup)?;
+    let si = match a.units {
+        Units::Si => Some(setup.conversion.as_ref().ok_or_else(|| {
+            anyhow::anyhow!("--units si needs a config with a [physical] table (see examples/)")
+        })?),
+        Units::Dimensionless => None,
+    };
     if let Some(path) = &a.out {
-        write_atomic(path, trajectory_csv(&r).as_bytes())?;
+        write_atomic(path, trajectory_csv(&r, si).as_bytes())?;
     }
     if let Some(path) = &a.pressure_out {
         write_atomic(

@@ -112,6 +112,8 @@ pub struct Config {
     pub samples: Option<usize>,
     pub times: Option<Vec<f64>>,
     pub model: Option<ModelChoice>,
+    /// SI inputs (issue 4); replace the dimensionless parameters and initial state.
+    pub physical: Option<softlub::units::PhysicalInput>,
 }
 
 impl Config {
@@ -151,6 +153,10 @@ impl Config {
             samples: o.samples.or(self.samples),
             times: o.times.or(self.times),
             model: o.model.or(self.model),
+            physical: match (self.physical, o.physical) {
+                (Some(a), Some(b)) => Some(a.overlay(b)),
+                (a, b) => b.or(a),
+            },
         }
     }
 }
@@ -177,6 +183,7 @@ impl From<&ParamArgs> for Config {
             samples: a.samples,
             times: a.times.clone(),
             model: a.model,
+            physical: None,
         }
     }
 }
@@ -189,6 +196,8 @@ pub struct Setup {
     pub initial: InitialState,
     pub opts: SolveOptions,
     pub model: ModelChoice,
+    /// The SI conversion when the config had a `[physical]` table.
+    pub conversion: Option<softlub::units::Conversion>,
 }
 
 /// Default case when no preset is given: the Fig. 7 parameters.
@@ -204,6 +213,29 @@ impl Config {
                     Preset::ALL.map(|p| p.name()).join(", ")
                 )
             })?),
+            None => None,
+        };
+        let conversion = match &self.physical {
+            Some(ph) => {
+                let dimensionless = [
+                    ("alpha", self.alpha.is_some()),
+                    ("alpha_deg", self.alpha_deg.is_some()),
+                    ("xi", self.xi.is_some()),
+                    ("kappa", self.kappa.is_some()),
+                    ("epsilon", self.epsilon.is_some()),
+                    ("delta0", self.delta0.is_some()),
+                    ("delta_dot0", self.delta_dot0.is_some()),
+                    ("x_dot0", self.x_dot0.is_some()),
+                    ("theta_dot0", self.theta_dot0.is_some()),
+                ];
+                if let Some((k, _)) = dimensionless.iter().find(|(_, set)| *set) {
+                    bail!(
+                        "{k} is given both by the [physical] table and directly: \
+                         set it in SI units inside [physical], or drop the [physical] table"
+                    );
+                }
+                Some(softlub::units::Conversion::new(ph)?)
+            }
             None => None,
         };
         let base = preset.unwrap_or(DEFAULT_PRESET).case();
@@ -225,13 +257,19 @@ impl Config {
         if preset == Some(Preset::Fig4Rigid) && self.model.is_none() {
             model = ModelChoice::Rigid;
         }
-        let params = Params::new(
-            alpha,
-            self.xi.unwrap_or(bp.xi()),
-            self.kappa.unwrap_or(bp.kappa()),
-            self.epsilon.unwrap_or(bp.epsilon()),
-        )?;
-        let s0 = base.initial.state();
+        let params = match &conversion {
+            Some(c) => c.params(),
+            None => Params::new(
+                alpha,
+                self.xi.unwrap_or(bp.xi()),
+                self.kappa.unwrap_or(bp.kappa()),
+                self.epsilon.unwrap_or(bp.epsilon()),
+            )?,
+        };
+        let s0 = match &conversion {
+            Some(c) => c.initial().state(),
+            None => base.initial.state(),
+        };
         let initial = InitialState::new(State {
             delta: self.delta0.unwrap_or(s0.delta),
             x_g: self.x_g0.unwrap_or(s0.x_g),
@@ -259,6 +297,7 @@ impl Config {
             initial,
             opts,
             model,
+            conversion,
         })
     }
 }

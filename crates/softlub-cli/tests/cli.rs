@@ -174,3 +174,51 @@ fn bad_input_messages() {
     );
     assert_eq!(err.lines().count(), 1);
 }
+
+/// A `[physical]` config runs in dimensionless form and writes SI columns;
+/// the JSON summary gives both, consistent through the time scale.
+#[test]
+fn physical_config_runs_and_writes_si() {
+    let root = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/steel-glycerol-coating.toml"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("si.csv");
+    let v = json(&[
+        "run",
+        "--config",
+        root,
+        "--units",
+        "si",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    let t = v["stop"]["t"].as_f64().unwrap();
+    let t_s = v["si"]["stop_t_s"].as_f64().unwrap();
+    let t_scale = v["si"]["conversion"]["t_scale"].as_f64().unwrap();
+    assert!((t_s - t * t_scale).abs() < 1e-15 * t_s.max(1.0));
+    // epsilon = delta0 / r = 2e-4 / 0.01.
+    assert!((v["params"]["epsilon"].as_f64().unwrap() - 0.02).abs() < 1e-15);
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(header.starts_with(
+        "t_s,delta_m,x_g_m,theta_rad,delta_dot_m_per_s,x_g_dot_m_per_s,theta_dot_rad_per_s,"
+    ));
+    let first: Vec<f64> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(first[1], 2e-4); // the initial gap delta0, metres
+    assert_eq!(first[5], 1.0); // x_dot0_si, m/s
+    let (code, _, err) = softlub(&["run", "--config", root, "--xi", "2"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("xi is given both by the [physical] table and directly"),
+        "{err}"
+    );
+}
