@@ -37,6 +37,16 @@ pub enum Error {
         /// The limit.
         max_steps: usize,
     },
+    /// An iterative solve (Newton on the full model's pressure) did not converge.
+    #[error("{what} did not converge after {iterations} iterations (at parameter {parameter})")]
+    NoConvergence {
+        /// What was being solved.
+        what: &'static str,
+        /// Iterations spent.
+        iterations: usize,
+        /// The continuation parameter reached (kappa for steady forces), or 0.
+        parameter: f64,
+    },
 }
 
 /// Result alias with [`Error`].

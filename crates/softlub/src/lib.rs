@@ -10,4 +10,5 @@ pub mod params;
 
 pub use error::{Error, Result};
 pub use params::{Case, InitialState, Params, Preset, State};
+pub mod full;
 pub mod solve;

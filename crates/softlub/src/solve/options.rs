@@ -56,9 +56,13 @@ impl SolveOptions {
     /// `[0, t_end]` or not increasing.
     pub fn validate(&self) -> Result<()> {
         check("t_end", self.t_end, "(0, inf)", |t| t > 0.0)?;
-        check("rtol", self.rtol, "[1e-14, 1)", |r| (1e-14..1.0).contains(&r))?;
+        check("rtol", self.rtol, "[1e-14, 1)", |r| {
+            (1e-14..1.0).contains(&r)
+        })?;
         check("atol", self.atol, "(0, inf)", |a| a > 0.0)?;
-        check("contact_floor", self.contact_floor, "[0, inf)", |f| f >= 0.0)?;
+        check("contact_floor", self.contact_floor, "[0, inf)", |f| {
+            f >= 0.0
+        })?;
         check("singular_rtol", self.singular_rtol, "(0, 1e-3]", |s| {
             s > 0.0 && s <= 1e-3
         })?;

@@ -1,0 +1,148 @@
+//! The full thin-film model: the pressure as a field, no expansion in the
+//! wall compliance kappa (physics notes §4, issue 6).
+//!
+//! The paper expands the thin-film equation (eqgen3) to first order in kappa;
+//! that expansion creates the acceleration-dependent drags of Eq. (3drag),
+//! the mass matrix of (tdirect) and its singular heights (crit). This module
+//! keeps the term `kappa P_T` exactly: the pressure `P(s, T)` on a stretched
+//! grid in `s = X - X_G` is integrated together with the three rigid-body
+//! degrees of freedom,
+//!
+//! ```text
+//! Delta''  = (2 xi / (3 pi)) D_perp - cos(alpha)
+//! X_G''    = (sqrt(2 eps) xi / (3 pi)) (D_p_par + D_sigma_par) + sqrt(eps/2) sin(alpha)
+//! Theta''  = (2 sqrt(2 eps) xi / (3 pi)) D_sigma_par
+//! ```
+//!
+//! with the drags (dragp), (drags) computed from the actual pressure (and
+//! analytic far-field tails). At `kappa = 0` these are exactly the paper's
+//! zeroth-order equations (Appendix A).
+//!
+//! - [`run`]: a trajectory ([`FullRun`]), same [`Trajectory`](crate::solve::Trajectory)
+//!   type as the asymptotic model, plus pressure/gap snapshots.
+//! - [`steady_forces`]: the drags for steady prescribed motion at any kappa.
+//!
+//! # Example
+//! ```
+//! use softlub::full::{self, FullOptions, InitialPressure};
+//! use softlub::solve::{Output, SolveOptions};
+//! let case = softlub::Preset::Fig2.case();
+//! let opts = SolveOptions { t_end: 1.0, output: Output::Uniform(11), ..SolveOptions::default() };
+//! let fo = FullOptions { n_grid: 101, initial_pressure: InitialPressure::QuasiStatic,
+//!                        ..FullOptions::default() };
+//! let r = full::run(&case.params, case.initial, &opts, &fo)?;
+//! assert_eq!(r.trajectory.stop.reason.name(), "end_time");
+//! assert!(r.trajectory.samples.last().unwrap().state.delta < 1.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+// Index loops mirror the stencil formulas; `!(x > 0.0)` deliberately rejects NaN.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
+mod forces;
+mod grid;
+mod rosenbrock;
+mod solver;
+mod steady;
+mod thin_film;
+
+pub use forces::{rigid_pressure, Forces};
+pub use grid::{Grid, GridOptions};
+pub use solver::{run, write_snapshots_csv, Breakdown, FullRun, Snapshot};
+pub use steady::{steady_forces, SteadyForces};
+
+use crate::error::{check, Result};
+
+/// Initial pressure field of a full-model run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InitialPressure {
+    /// `P(s, 0) = 0`: an undeformed wall (default). With tangential motion or
+    /// spin this adds an O(kappa) initial layer compared with (tdirect).
+    #[default]
+    Zero,
+    /// The rigid quasi-static pressure (tiltpres) of the initial velocities
+    /// (its discrete counterpart on the grid): the start that (tdirect)
+    /// implicitly assumes, needed to see the O(kappa^2) agreement.
+    QuasiStatic,
+}
+
+/// Options of the full model. Every field has a default ([`FullOptions::default`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FullOptions {
+    /// Grid nodes `N` (boundary nodes included). Default 401.
+    pub n_grid: usize,
+    /// Domain half-width `L` in `s = X - X_G`. Default 40.
+    pub half_width: f64,
+    /// Core width of the sinh-stretched grid. Default 1.
+    pub core_width: f64,
+    /// Initial pressure. Default [`InitialPressure::Zero`]; ignored at
+    /// `kappa = 0`, where the pressure is algebraic and always quasi-static.
+    pub initial_pressure: InitialPressure,
+    /// Times at which to store `P(s)` and `H(s)` snapshots (increasing,
+    /// within `[0, t_end]`). Default none.
+    pub snapshot_times: Vec<f64>,
+    /// Contact is reported when the minimum gap `min_s H` falls to
+    /// `max(contact_gap, SolveOptions::contact_floor)`. Default 1e-3.
+    pub contact_gap: f64,
+    /// Relative tolerance of the time integration. Default `None`:
+    /// `max(SolveOptions::rtol, 1e-8)` (tighter is wasted: the spatial error
+    /// at N = 401 is about 1e-5).
+    pub rtol: Option<f64>,
+    /// Absolute tolerance. Default `None`: `max(SolveOptions::atol, 1e-10)`.
+    pub atol: Option<f64>,
+}
+
+impl Default for FullOptions {
+    fn default() -> Self {
+        let g = GridOptions::default();
+        Self {
+            n_grid: g.n_grid,
+            half_width: g.half_width,
+            core_width: g.core_width,
+            initial_pressure: InitialPressure::Zero,
+            snapshot_times: Vec::new(),
+            contact_gap: 1e-3,
+            rtol: None,
+            atol: None,
+        }
+    }
+}
+
+impl FullOptions {
+    /// The grid part of the options.
+    pub fn grid(&self) -> GridOptions {
+        GridOptions {
+            n_grid: self.n_grid,
+            half_width: self.half_width,
+            core_width: self.core_width,
+        }
+    }
+
+    /// Validate every field (`t_end` bounds the snapshot times).
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidParameter`] naming the field: `n_grid`, `half_width`,
+    /// `core_width` (see [`GridOptions::validate`]), `snapshot time` (outside
+    /// `[0, t_end]` or not increasing), `contact_gap` (outside `(0, 1)`),
+    /// `rtol` (outside `[1e-13, 1e-2]`), `atol` (<= 0).
+    pub fn validate(&self, t_end: f64) -> Result<()> {
+        self.grid().validate()?;
+        let mut prev = f64::NEG_INFINITY;
+        for &t in &self.snapshot_times {
+            check("snapshot time", t, "[0, t_end], increasing", |t| {
+                t >= 0.0 && t <= t_end && t > prev
+            })?;
+            prev = t;
+        }
+        check("contact_gap", self.contact_gap, "(0, 1)", |g| {
+            g > 0.0 && g < 1.0
+        })?;
+        if let Some(r) = self.rtol {
+            check("rtol", r, "[1e-13, 1e-2]", |r| (1e-13..=1e-2).contains(&r))?;
+        }
+        if let Some(a) = self.atol {
+            check("atol", a, "(0, inf)", |a| a > 0.0)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,462 @@
+//! The coupled pressure + rigid-body time integration: [`run`].
+
+use std::io::Write;
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::grid::Grid;
+use super::rosenbrock::Rodas;
+use super::steady::newton_pressure;
+use super::thin_film::{Film, Jac, JacWork};
+use super::{FullOptions, InitialPressure};
+use crate::error::{Error, Result};
+use crate::params::{InitialState, Params, State};
+use crate::solve::{
+    Block, Diagnostics, ModelKind, Output, Sample, SingularKind, SolveOptions, Stats, Stop,
+    StopReason, Trajectory, Warning,
+};
+
+/// Pressure and gap profiles at one time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Snapshot {
+    /// Time.
+    pub t: f64,
+    /// Grid nodes `s = X - X_G`.
+    pub s: Vec<f64>,
+    /// Pressure `P(s)`.
+    pub p: Vec<f64>,
+    /// Gap `H(s) = Delta + s^2 + kappa P`.
+    pub h: Vec<f64>,
+}
+
+/// A breakdown of the time integration: the step size collapsed (the
+/// solution is becoming singular), reported with the numbers at that time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Breakdown {
+    /// Time reached.
+    pub t: f64,
+    /// Last attempted step size.
+    pub h: f64,
+    /// Minimum gap `min_s H` at `t`.
+    pub min_gap: f64,
+    /// `max_s |P|` at `t`.
+    pub max_pressure: f64,
+}
+
+/// A full-model run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FullRun {
+    /// The trajectory ([`ModelKind::Full`]). Diagnostics: `m_z` and
+    /// `one_minus_3a` are the asymptotic model's values at the same state
+    /// (for reference, evaluated at `max(Delta, 1e-6)`); `deflection_ratio` is `kappa max|P| / min_s H`
+    /// actual pressure. A [`Breakdown`] is reported as
+    /// [`StopReason::Contact`] (floor = the minimum gap reached) when the gap
+    /// closed, and otherwise as [`StopReason::Singularity`] with
+    /// `block = normal`, `height = Delta`, `kind = crash`; see `breakdown`.
+    pub trajectory: Trajectory,
+    /// Snapshots at the requested times (up to the stop).
+    pub snapshots: Vec<Snapshot>,
+    /// Set if the run ended by a step-size collapse.
+    pub breakdown: Option<Breakdown>,
+    /// Largest relative violation of the discrete fluid-volume balance,
+    /// `|V(T) - V(0) - Q(T)| / (1 + |V(0)|)`, over the accepted steps.
+    pub mass_defect: f64,
+}
+
+/// Write snapshots as CSV with columns `t,s,p,h`, atomically (temporary file
+/// in the same directory, then rename).
+///
+/// # Errors
+/// Any I/O error.
+pub fn write_snapshots_csv(path: &Path, snapshots: &[Snapshot]) -> std::io::Result<()> {
+    let tmp = path.with_extension("csv.tmp");
+    {
+        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        writeln!(f, "t,s,p,h")?;
+        for sn in snapshots {
+            for i in 0..sn.s.len() {
+                writeln!(f, "{},{},{},{}", sn.t, sn.s[i], sn.p[i], sn.h[i])?;
+            }
+        }
+        f.flush()?;
+    }
+    std::fs::rename(&tmp, path)
+}
+
+struct Ctx<'a> {
+    film: &'a Film,
+    pbuf: Vec<f64>,
+    rhs_evals: usize,
+}
+
+impl Ctx<'_> {
+    fn rhs(&mut self, z: &[f64], f: &mut [f64]) -> bool {
+        self.rhs_evals += 1;
+        self.film.rhs(z, f, &mut self.pbuf)
+    }
+}
+
+fn diagnostics(film: &Film, xi: f64, z: &[f64], pbuf: &mut Vec<f64>) -> Diagnostics {
+    let n = film.n();
+    let y = &z[n..n + 6];
+    film.full_pressure(&z[..n], y, pbuf);
+    // the asymptotic reference values are evaluated at max(Delta, 1e-6): the
+    // full model allows Delta <= 0 (the wall indentation exceeds the gap)
+    let delta = y[0].max(1e-6);
+    let pmax = pbuf.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let k = film.kappa;
+    Diagnostics {
+        m_z: 1.0 - 15.0 / 8.0 * k * xi / delta.powf(3.5),
+        one_minus_3a: 1.0 - 3.0 * k * film.epsilon * xi / (12.0 * delta.powf(2.5)),
+        deflection_ratio: k * pmax / film.min_gap(pbuf, y[0]),
+    }
+}
+
+fn snapshot(film: &Film, t: f64, z: &[f64], pbuf: &mut Vec<f64>) -> Snapshot {
+    let n = film.n();
+    let y = &z[n..n + 6];
+    film.full_pressure(&z[..n], y, pbuf);
+    let h = film
+        .grid
+        .s
+        .iter()
+        .zip(pbuf.iter())
+        .map(|(s, p)| y[0] + s * s + film.kappa * p)
+        .collect();
+    Snapshot {
+        t,
+        s: film.grid.s.clone(),
+        p: pbuf.clone(),
+        h,
+    }
+}
+
+/// Integrate the full model from `initial` to `opts.t_end` or an event.
+///
+/// Events: contact (`min_s H <= max(full.contact_gap, opts.contact_floor)`),
+/// lubrication lost (`Delta > 1/epsilon`), end time; a step-size collapse
+/// ends the run with a [`Breakdown`]. Output: samples at `opts.output`
+/// times (the integrator stops exactly at each), then the stop.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for invalid options; [`Error::NoConvergence`]
+/// if the quasi-static initial pressure cannot be computed;
+/// [`Error::TooManySteps`] past `opts.max_steps`.
+pub fn run(
+    params: &Params,
+    initial: InitialState,
+    opts: &SolveOptions,
+    full: &FullOptions,
+) -> Result<FullRun> {
+    opts.validate()?;
+    full.validate(opts.t_end)?;
+    let grid = Grid::new(&full.grid())?;
+    let film = Film::new(grid, params);
+    let n = film.n();
+    let m = film.dim();
+    let xi = params.xi();
+    let rtol = full.rtol.unwrap_or(opts.rtol.max(1e-8));
+    let atol = full.atol.unwrap_or(opts.atol.max(1e-10));
+    let floor = full.contact_gap.max(opts.contact_floor);
+    let lub = 1.0 / params.epsilon();
+
+    // initial state
+    let s0 = initial.state();
+    let mut z = vec![0.0; m];
+    z[n..n + 6].copy_from_slice(&s0.to_array());
+    if params.kappa() == 0.0 || full.initial_pressure == InitialPressure::QuasiStatic {
+        let mut rigid = film.clone();
+        rigid.kappa = 0.0;
+        let mut p = vec![0.0; n];
+        newton_pressure(&rigid, &z[n..n + 6], &mut p).ok_or(Error::NoConvergence {
+            what: "quasi-static initial pressure",
+            iterations: 60,
+            parameter: 0.0,
+        })?;
+        z[..n].copy_from_slice(&p);
+    }
+    if params.kappa() == 0.0 {
+        // consistent algebraic pressure of the DAE (kappa = 0)
+        let mut p = z[..n].to_vec();
+        newton_pressure(&film, &z[n..n + 6], &mut p).ok_or(Error::NoConvergence {
+            what: "quasi-static initial pressure",
+            iterations: 60,
+            parameter: 0.0,
+        })?;
+        z[..n].copy_from_slice(&p);
+    }
+
+    // output and snapshot times
+    let t_end = opts.t_end;
+    let sample_times: Vec<f64> = match &opts.output {
+        Output::Uniform(k) => (0..*k)
+            .map(|i| t_end * i as f64 / (*k - 1) as f64)
+            .collect(),
+        Output::Times(ts) => ts.clone(),
+        Output::EndsOnly => vec![0.0],
+    };
+    let mut targets: Vec<f64> = sample_times
+        .iter()
+        .chain(full.snapshot_times.iter())
+        .cloned()
+        .filter(|&t| t > 0.0)
+        .collect();
+    targets.push(t_end);
+    targets.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    targets.dedup();
+
+    let mut ctx = Ctx {
+        film: &film,
+        pbuf: Vec::with_capacity(n + 2),
+        rhs_evals: 0,
+    };
+    let mut pbuf = Vec::with_capacity(n + 2);
+    let mass = film.mass();
+    let mut rod = Rodas::new(n);
+    let mut jac = Jac::zeros(n);
+    let mut jw = JacWork::new(&film);
+    let mut f0 = vec![0.0; m];
+    let mut z_new = vec![0.0; m];
+    let mut stats = Stats::default();
+    let mut samples = Vec::new();
+    let mut snapshots = Vec::new();
+    let mut warnings: Vec<Warning> = Vec::new();
+    let v0 = film.volume(&z);
+    let mut mass_defect: f64 = 0.0;
+
+    let record = |t: f64,
+                  z: &[f64],
+                  samples: &mut Vec<Sample>,
+                  snapshots: &mut Vec<Snapshot>,
+                  warnings: &mut Vec<Warning>,
+                  pbuf: &mut Vec<f64>| {
+        let is_sample = sample_times
+            .iter()
+            .any(|&s| (s - t).abs() <= 1e-12 * t_end.max(1.0));
+        let diag = diagnostics(&film, xi, z, pbuf);
+        if is_sample {
+            samples.push(Sample {
+                t,
+                state: State::from_array(&z[n..n + 6]),
+                diag,
+            });
+        }
+        if full
+            .snapshot_times
+            .iter()
+            .any(|&s| (s - t).abs() <= 1e-12 * t_end.max(1.0))
+        {
+            snapshots.push(snapshot(&film, t, z, pbuf));
+        }
+        if diag.deflection_ratio > 0.1 && !warnings.iter().any(|w| w.code == "large_deflection") {
+            warnings.push(Warning {
+                code: "large_deflection",
+                t,
+                message: format!(
+                    "wall deflection kappa max|P| / Delta = {:.3} > 0.1 at T = {t:.4}: \
+                     the first-order asymptotic model is not reliable here",
+                    diag.deflection_ratio
+                ),
+            });
+        }
+        let sd = z[n].max(0.0).sqrt();
+        if sd > film.grid.half_width() / 8.0 && !warnings.iter().any(|w| w.code == "domain_small") {
+            warnings.push(Warning {
+                code: "domain_small",
+                t,
+                message: format!(
+                    "contact width sqrt(Delta) = {sd:.3} exceeds L/8 = {:.3} at T = {t:.4}: \
+                     widen half_width",
+                    film.grid.half_width() / 8.0
+                ),
+            });
+        }
+    };
+
+    let mut t = 0.0;
+    record(
+        0.0,
+        &z,
+        &mut samples,
+        &mut snapshots,
+        &mut warnings,
+        &mut pbuf,
+    );
+    let mut ti = 0;
+    let mut h = 1e-5 * t_end.min(1.0);
+    let mut need_jac = true;
+    let mut breakdown = None;
+    let mut stop_reason = StopReason::EndTime;
+    let mut consecutive_rejects = 0usize;
+    let gmin = |z: &[f64], pbuf: &mut Vec<f64>| -> f64 {
+        film.full_pressure(&z[..n], &z[n..n + 6], pbuf);
+        film.min_gap(pbuf, z[n])
+    };
+
+    while ti < targets.len() {
+        if need_jac {
+            if !ctx.rhs(&z, &mut f0) || !film.jacobian(&z, &mut jac, &mut jw) {
+                // cannot evaluate at an accepted state: should not happen
+                let mg = gmin(&z, &mut pbuf);
+                let pmax = pbuf.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                breakdown = Some(Breakdown {
+                    t,
+                    h,
+                    min_gap: mg,
+                    max_pressure: pmax,
+                });
+                break;
+            }
+            stats.jac_evals += 1;
+            ctx.rhs_evals += 12;
+            need_jac = false;
+        }
+        let target = targets[ti];
+        let hit = t + h >= target * (1.0 - 1e-14) - 1e-300;
+        let hs = if hit { target - t } else { h };
+        let res = {
+            let mut rhs = |zz: &[f64], ff: &mut [f64]| ctx.rhs(zz, ff);
+            rod.step(&mut rhs, &z, &f0, &jac, &mass, hs, rtol, atol, &mut z_new)
+        };
+        let err = res.unwrap_or(f64::INFINITY);
+        if err > 1.0 {
+            stats.rejected += 1;
+            consecutive_rejects += 1;
+            let fac = if err.is_finite() {
+                (0.9 * err.powf(-0.25)).clamp(0.1, 0.5)
+            } else {
+                0.25
+            };
+            h = hs * fac;
+            if h < 1e-14 * t.max(1.0) || consecutive_rejects > 60 {
+                let mg = gmin(&z, &mut pbuf);
+                let pmax = pbuf.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                breakdown = Some(Breakdown {
+                    t,
+                    h,
+                    min_gap: mg,
+                    max_pressure: pmax,
+                });
+                break;
+            }
+            continue;
+        }
+        // accepted candidate: check events
+        let g_new = gmin(&z_new, &mut pbuf) - floor;
+        let l_new = lub - z_new[n];
+        if g_new <= 0.0 || l_new < 0.0 {
+            // locate the event by regula falsi on the step length from t
+            let contact = g_new <= 0.0;
+            let ev = |zz: &[f64], pb: &mut Vec<f64>| -> f64 {
+                if contact {
+                    gmin(zz, pb) - floor
+                } else {
+                    lub - zz[n]
+                }
+            };
+            let (mut a, mut ga) = (0.0, ev(&z, &mut pbuf));
+            let (mut b, mut gb) = (hs, ev(&z_new, &mut pbuf));
+            let mut zb = z_new.clone();
+            let mut ztry = vec![0.0; m];
+            for _ in 0..40 {
+                if gb.abs() <= 1e-10 * (1.0 + floor) || (b - a) <= 1e-13 * (1.0 + t) {
+                    break;
+                }
+                let c =
+                    (a + (b - a) * ga / (ga - gb)).clamp(a + 0.01 * (b - a), b - 0.01 * (b - a));
+                let mut rhs = |zz: &[f64], ff: &mut [f64]| ctx.rhs(zz, ff);
+                if rod
+                    .step(&mut rhs, &z, &f0, &jac, &mass, c, rtol, atol, &mut ztry)
+                    .is_none()
+                {
+                    b = c;
+                    continue;
+                }
+                let gc = ev(&ztry, &mut pbuf);
+                if (gc > 0.0 && contact) || (gc >= 0.0 && !contact) {
+                    a = c;
+                    ga = gc;
+                } else {
+                    b = c;
+                    gb = gc;
+                    zb.copy_from_slice(&ztry);
+                }
+            }
+            stats.steps += 1;
+            t += b;
+            z.copy_from_slice(&zb);
+            stop_reason = if contact {
+                StopReason::Contact { floor }
+            } else {
+                StopReason::LubricationLost { threshold: lub }
+            };
+            break;
+        }
+        stats.steps += 1;
+        if stats.steps > opts.max_steps {
+            return Err(Error::TooManySteps {
+                t,
+                max_steps: opts.max_steps,
+            });
+        }
+        consecutive_rejects = 0;
+        t = if hit { target } else { t + hs };
+        z.copy_from_slice(&z_new);
+        need_jac = true;
+        let defect = (film.volume(&z) - v0 - z[n + 6]).abs() / (1.0 + v0.abs());
+        mass_defect = mass_defect.max(defect);
+        let fac = (0.9 * err.max(1e-10).powf(-0.25)).clamp(0.2, 6.0);
+        h = if hit { h.max(hs) } else { hs * fac };
+        if hit {
+            record(
+                t,
+                &z,
+                &mut samples,
+                &mut snapshots,
+                &mut warnings,
+                &mut pbuf,
+            );
+            ti += 1;
+        }
+    }
+
+    let state = State::from_array(&z[n..n + 6]);
+    let stop_reason = match breakdown {
+        Some(b) => {
+            if b.min_gap < 10.0 * floor {
+                StopReason::Contact { floor: b.min_gap }
+            } else {
+                StopReason::Singularity {
+                    block: Block::Normal,
+                    height: state.delta,
+                    kind: SingularKind::Crash,
+                }
+            }
+        }
+        None => stop_reason,
+    };
+    if samples.last().map(|s| s.t) != Some(t) {
+        let diag = diagnostics(&film, xi, &z, &mut pbuf);
+        samples.push(Sample { t, state, diag });
+    }
+    stats.rhs_evals = ctx.rhs_evals;
+    Ok(FullRun {
+        trajectory: Trajectory {
+            model: ModelKind::Full,
+            params: *params,
+            initial,
+            samples,
+            stop: Stop {
+                t,
+                reason: stop_reason,
+                state,
+            },
+            warnings,
+            stats,
+        },
+        snapshots,
+        breakdown,
+        mass_defect,
+    })
+}

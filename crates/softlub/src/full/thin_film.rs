@@ -1,0 +1,395 @@
+//! The discretised thin-film equation (eqgen3) in the frame moving with the
+//! cylinder, coupled to the three rigid-body equations.
+//!
+//! Unknowns `z = [P_1 .. P_{N-2}, Delta, X_G, Theta, Delta', X_G', Theta', Q]`:
+//! the interior nodal pressures, the rigid-body state, and `Q`, the fluid
+//! volume that has entered the domain through `s = +-L` (it makes the mass
+//! balance checkable to solver tolerance).
+//!
+//! In the moving frame the thin-film equation is the conservation law
+//! `dH/dT|_s + dG/ds = 0` with `H = Delta + s^2 + kappa P` and
+//! `G = q - X_G' H = -H^3 P_s / 12 + (Theta' - X_G') H / 2`, which is
+//! `kappa P_T = kappa X_G' P_s - Delta' + 2 s X_G' - dq/ds` of the physics
+//! notes, §4. Finite volumes around each node:
+//! `kappa w_i dP_i/dT = -Delta' w_i - (G_{i+1/2} - G_{i-1/2})`, with the face
+//! flux `G_f = -H_f^3 (P_{i+1} - P_i) / (12 d_f) + (Theta' - X_G') H_f / 2`
+//! and `H_f = Delta + s_f^2 + kappa (P_i + P_{i+1}) / 2`. The sum of the cell
+//! masses changes only by the two boundary fluxes, exactly. The boundary
+//! values `P(+-L)` are the rigid quasi-static pressure (tiltpres) of the
+//! current velocities (its odd part decays only like `s^-3`, so `P = 0` would
+//! not do).
+//!
+//! The system is `M z' = F(z)` with `M = diag(kappa w_i, 1, ..., 1)`; no
+//! acceleration appears in `F`, so for `kappa > 0` it is an ODE, and for
+//! `kappa = 0` an index-1 DAE (the rigid model on the grid).
+
+use std::f64::consts::PI;
+
+use super::forces::{integral_gradients, integrals, rigid_pressure, Forces, Integrals};
+use super::grid::Grid;
+use crate::params::Params;
+
+/// Size of the dense border: 6 rigid-body unknowns and `Q`.
+pub(crate) const K: usize = 7;
+
+/// The discretised problem (immutable).
+#[derive(Debug, Clone)]
+pub(crate) struct Film {
+    pub grid: Grid,
+    pub kappa: f64,
+    pub xi: f64,
+    pub epsilon: f64,
+    pub alpha: f64,
+}
+
+/// A Jacobian with arrowhead structure: tridiagonal pressure block
+/// (`lo`, `di`, `up`), dense border columns `b` (`n x K`, column-major),
+/// dense border rows `c` (`K x n`, row-major) and corner `d` (`K x K`, row-major).
+#[derive(Debug, Clone)]
+pub(crate) struct Jac {
+    pub lo: Vec<f64>,
+    pub di: Vec<f64>,
+    pub up: Vec<f64>,
+    pub b: Vec<f64>,
+    pub c: Vec<f64>,
+    pub d: Vec<f64>,
+}
+
+impl Jac {
+    pub fn zeros(n: usize) -> Self {
+        Self {
+            lo: vec![0.0; n],
+            di: vec![0.0; n],
+            up: vec![0.0; n],
+            b: vec![0.0; n * K],
+            c: vec![0.0; K * n],
+            d: vec![0.0; K * K],
+        }
+    }
+    /// Dense copy (tests only).
+    #[cfg(test)]
+    pub fn dense(&self) -> Vec<Vec<f64>> {
+        let n = self.di.len();
+        let m = n + K;
+        let mut a = vec![vec![0.0; m]; m];
+        for i in 0..n {
+            a[i][i] = self.di[i];
+            if i > 0 {
+                a[i][i - 1] = self.lo[i];
+            }
+            if i + 1 < n {
+                a[i][i + 1] = self.up[i];
+            }
+            for k in 0..K {
+                a[i][n + k] = self.b[k * n + i];
+                a[n + k][i] = self.c[k * n + i];
+            }
+        }
+        for r in 0..K {
+            for k in 0..K {
+                a[n + r][n + k] = self.d[r * K + k];
+            }
+        }
+        a
+    }
+}
+
+impl Film {
+    pub fn new(grid: Grid, params: &Params) -> Self {
+        Self {
+            grid,
+            kappa: params.kappa(),
+            xi: params.xi(),
+            epsilon: params.epsilon(),
+            alpha: params.alpha(),
+        }
+    }
+
+    /// Number of interior pressure unknowns `N - 2`.
+    pub fn n(&self) -> usize {
+        self.grid.len() - 2
+    }
+
+    /// Length of `z`.
+    pub fn dim(&self) -> usize {
+        self.n() + K
+    }
+
+    /// Diagonal of the mass matrix.
+    pub fn mass(&self) -> Vec<f64> {
+        let n = self.n();
+        let mut m = vec![1.0; n + K];
+        for i in 0..n {
+            m[i] = self.kappa * self.grid.w[i + 1];
+        }
+        m
+    }
+
+    /// Nodal pressure including the boundary values (tiltpres at `+-L`).
+    pub fn full_pressure(&self, p_int: &[f64], y: &[f64], out: &mut Vec<f64>) {
+        let n = self.n();
+        out.clear();
+        let l = self.grid.half_width();
+        out.push(rigid_pressure(-l, y[0], y[3], y[4], y[5]));
+        out.extend_from_slice(&p_int[..n]);
+        out.push(rigid_pressure(l, y[0], y[3], y[4], y[5]));
+    }
+
+    /// Face flux `G_f` and its derivatives with respect to the left and right
+    /// nodal pressures. `None` if `H_f <= 0`.
+    #[inline]
+    fn flux(&self, f: usize, pa: f64, pb: f64, delta: f64, w: f64) -> Option<(f64, f64, f64)> {
+        let k = self.kappa;
+        let d = self.grid.d[f];
+        let sf = self.grid.sf[f];
+        let hf = delta + sf * sf + 0.5 * k * (pa + pb);
+        if !(hf > 0.0) {
+            return None;
+        }
+        let h3 = hf * hf * hf;
+        let dp = pb - pa;
+        let g = -h3 * dp / (12.0 * d) + 0.5 * w * hf;
+        let common = -0.125 * k * hf * hf * dp / d + 0.25 * w * k;
+        Some((g, common + h3 / (12.0 * d), common - h3 / (12.0 * d)))
+    }
+
+    /// Finite-volume residuals `R_i` (right-hand side of the pressure rows) for
+    /// the full nodal pressure `p` and state `y`; optionally the tridiagonal
+    /// derivatives with respect to the interior pressures. Returns the two
+    /// boundary face fluxes `(G_{1/2}, G_{N-3/2})` and their derivatives with
+    /// respect to the adjacent interior pressures, or `None` if `H <= 0`.
+    pub fn residual(
+        &self,
+        p: &[f64],
+        y: &[f64],
+        r: &mut [f64],
+        mut tri: Option<(&mut [f64], &mut [f64], &mut [f64])>,
+    ) -> Option<[f64; 4]> {
+        let nn = self.grid.len();
+        let (delta, dd) = (y[0], y[3]);
+        let w = y[5] - y[4];
+        let mut prev = self.flux(0, p[0], p[1], delta, w)?;
+        let first = prev;
+        for i in 1..nn - 1 {
+            let cur = self.flux(i, p[i], p[i + 1], delta, w)?;
+            r[i - 1] = -dd * self.grid.w[i] - (cur.0 - prev.0);
+            if let Some((lo, di, up)) = tri.as_mut() {
+                lo[i - 1] = prev.1;
+                di[i - 1] = -cur.1 + prev.2;
+                up[i - 1] = -cur.2;
+            }
+            prev = cur;
+        }
+        Some([first.0, prev.0, first.2, prev.1])
+    }
+
+    /// Accelerations `[Delta'', X_G'', Theta'']` from the drag integrals
+    /// (Newton–Euler, physics notes §4).
+    pub fn accelerations(&self, i: &Integrals) -> [f64; 3] {
+        let f = Forces::from_integrals(i, self.epsilon);
+        let s2e = (2.0 * self.epsilon).sqrt();
+        [
+            2.0 * self.xi / (3.0 * PI) * f.d_perp - self.alpha.cos(),
+            s2e * self.xi / (3.0 * PI) * (f.d_p_par + f.d_sigma_par)
+                + (self.epsilon / 2.0).sqrt() * self.alpha.sin(),
+            2.0 * s2e * self.xi / (3.0 * PI) * f.d_sigma_par,
+        ]
+    }
+
+    /// Right-hand side `F(z)`; `false` if the gap is not positive or a value
+    /// is not finite (the step is then rejected).
+    pub fn rhs(&self, z: &[f64], f: &mut [f64], pbuf: &mut Vec<f64>) -> bool {
+        let n = self.n();
+        let y = &z[n..n + 6];
+        self.full_pressure(&z[..n], y, pbuf);
+        let Some(gb) = self.residual(pbuf, y, &mut f[..n], None) else {
+            return false;
+        };
+        let Some(ints) = integrals(&self.grid, pbuf, self.kappa, y) else {
+            return false;
+        };
+        let a = self.accelerations(&ints);
+        f[n] = y[3];
+        f[n + 1] = y[4];
+        f[n + 2] = y[5];
+        f[n + 3] = a[0];
+        f[n + 4] = a[1];
+        f[n + 5] = a[2];
+        f[n + 6] = gb[0] - gb[1];
+        f.iter().all(|v| v.is_finite())
+    }
+
+    /// Jacobian of `F` at `z`: analytic for the pressure columns, central
+    /// differences for the 6 rigid-body columns (which also carry the
+    /// dependence of the boundary pressures on the velocities). `false` if an
+    /// evaluation failed. Costs 12 right-hand sides.
+    pub fn jacobian(&self, z: &[f64], jac: &mut Jac, work: &mut JacWork) -> bool {
+        let n = self.n();
+        let y = &z[n..n + 6];
+        self.full_pressure(&z[..n], y, &mut work.p);
+        let Some(gb) = self.residual(
+            &work.p,
+            y,
+            &mut work.f1[..n],
+            Some((&mut jac.lo, &mut jac.di, &mut jac.up)),
+        ) else {
+            return false;
+        };
+        // dense rows: accelerations and Q
+        integral_gradients(
+            &self.grid,
+            &work.p,
+            self.kappa,
+            y,
+            &mut work.gp,
+            &mut work.gsp,
+            &mut work.guz,
+        );
+        let s2e = (2.0 * self.epsilon).sqrt();
+        let se2 = (self.epsilon / 2.0).sqrt();
+        let cz = 2.0 * self.xi / (3.0 * PI);
+        let cx = s2e * self.xi / (3.0 * PI);
+        let ct = 2.0 * s2e * self.xi / (3.0 * PI);
+        jac.c.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..n {
+            jac.c[3 * n + j] = cz * work.gp[j];
+            jac.c[4 * n + j] = cx * (-s2e * work.gsp[j] - se2 * work.guz[j]);
+            jac.c[5 * n + j] = ct * (-se2 * work.guz[j]);
+        }
+        jac.c[6 * n] = gb[2];
+        jac.c[6 * n + n - 1] = -gb[3];
+        // rigid-body columns by central differences
+        work.z.clear();
+        work.z.extend_from_slice(z);
+        for k in 0..6 {
+            let e = 1e-6 * (1.0 + z[n + k].abs());
+            work.z[n + k] = z[n + k] + e;
+            if !self.rhs(&work.z, &mut work.f1, &mut work.p) {
+                return false;
+            }
+            work.z[n + k] = z[n + k] - e;
+            if !self.rhs(&work.z, &mut work.f2, &mut work.p) {
+                return false;
+            }
+            work.z[n + k] = z[n + k];
+            for i in 0..n {
+                jac.b[k * n + i] = (work.f1[i] - work.f2[i]) / (2.0 * e);
+            }
+            for r in 0..K {
+                jac.d[r * K + k] = (work.f1[n + r] - work.f2[n + r]) / (2.0 * e);
+            }
+        }
+        for i in 0..n {
+            jac.b[6 * n + i] = 0.0;
+        }
+        for r in 0..K {
+            jac.d[r * K + 6] = 0.0;
+        }
+        true
+    }
+
+    /// Minimum gap `min_i (Delta + s_i^2 + kappa P_i)` for a full nodal pressure.
+    pub fn min_gap(&self, p: &[f64], delta: f64) -> f64 {
+        self.grid
+            .s
+            .iter()
+            .zip(p)
+            .map(|(s, p)| delta + s * s + self.kappa * p)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Fluid volume in the domain, up to a constant: `sum_i w_i (Delta + kappa P_i)`
+    /// over the interior cells.
+    pub fn volume(&self, z: &[f64]) -> f64 {
+        let n = self.n();
+        (0..n)
+            .map(|i| self.grid.w[i + 1] * (z[n] + self.kappa * z[i]))
+            .sum()
+    }
+
+    /// Forces at a state.
+    #[allow(dead_code)]
+    pub fn forces(&self, z: &[f64]) -> Option<Forces> {
+        let n = self.n();
+        let y = &z[n..n + 6];
+        let mut p = Vec::with_capacity(n + 2);
+        self.full_pressure(&z[..n], y, &mut p);
+        integrals(&self.grid, &p, self.kappa, y).map(|i| Forces::from_integrals(&i, self.epsilon))
+    }
+}
+
+/// Work space of [`Film::jacobian`].
+#[derive(Debug, Clone)]
+pub(crate) struct JacWork {
+    p: Vec<f64>,
+    z: Vec<f64>,
+    f1: Vec<f64>,
+    f2: Vec<f64>,
+    gp: Vec<f64>,
+    gsp: Vec<f64>,
+    guz: Vec<f64>,
+}
+
+impl JacWork {
+    pub fn new(film: &Film) -> Self {
+        let n = film.n();
+        Self {
+            p: Vec::with_capacity(n + 2),
+            z: Vec::with_capacity(n + K),
+            f1: vec![0.0; n + K],
+            f2: vec![0.0; n + K],
+            gp: vec![0.0; n],
+            gsp: vec![0.0; n],
+            guz: vec![0.0; n],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::full::grid::GridOptions;
+
+    /// The assembled arrowhead Jacobian equals a dense central-difference
+    /// Jacobian of the whole right-hand side (so the sparsity pattern is right).
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let grid = Grid::new(&GridOptions {
+            n_grid: 21,
+            half_width: 10.0,
+            core_width: 1.0,
+        })
+        .unwrap();
+        let params = Params::new(0.5, 0.7, 0.3, 0.1).unwrap();
+        let film = Film::new(grid, &params);
+        let n = film.n();
+        let mut z = vec![0.0; n + K];
+        for i in 0..n {
+            let s = film.grid.s[i + 1];
+            z[i] = 0.8 * s / (1.0 + s * s).powi(2) + 0.1 / (1.0 + s * s);
+        }
+        z[n..n + 7].copy_from_slice(&[0.8, 0.3, 0.1, -0.4, 1.5, 0.7, 0.0]);
+        let mut jac = Jac::zeros(n);
+        let mut work = JacWork::new(&film);
+        assert!(film.jacobian(&z, &mut jac, &mut work));
+        let a = jac.dense();
+        let m = n + K;
+        let mut pb = Vec::new();
+        let (mut f1, mut f2) = (vec![0.0; m], vec![0.0; m]);
+        let mut zz = z.clone();
+        let mut worst: f64 = 0.0;
+        for k in 0..m {
+            let e = 1e-6 * (1.0 + z[k].abs());
+            zz[k] = z[k] + e;
+            assert!(film.rhs(&zz, &mut f1, &mut pb));
+            zz[k] = z[k] - e;
+            assert!(film.rhs(&zz, &mut f2, &mut pb));
+            zz[k] = z[k];
+            for i in 0..m {
+                let fd = (f1[i] - f2[i]) / (2.0 * e);
+                worst = worst.max((fd - a[i][k]).abs() / (1.0 + fd.abs()));
+            }
+        }
+        assert!(worst < 1e-6, "worst relative Jacobian error {worst}");
+    }
+}
