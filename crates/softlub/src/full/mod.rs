@@ -146,3 +146,6 @@ impl FullOptions {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests;

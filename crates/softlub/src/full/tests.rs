@@ -1,0 +1,311 @@
+//! Correctness tests of the full model against the paper's closed forms
+//! (Appendix A, Eq. (3drag)), an independent integration of (tdirect), and
+//! grid refinement.
+
+use std::f64::consts::{FRAC_PI_4, PI};
+
+use super::steady::newton_pressure;
+use super::thin_film::Film;
+use super::*;
+use crate::params::{InitialState, Params, State};
+use crate::solve::{Output, SolveOptions};
+
+fn grid(n: usize, l: f64) -> GridOptions {
+    GridOptions {
+        n_grid: n,
+        half_width: l,
+        core_width: 1.0,
+    }
+}
+
+/// Reference integration of the paper's Eq. (tdirect) (classical RK4 with
+/// the 2x2 tangential mass block solved in closed form); `kappa = 0` gives
+/// the rigid equations of Appendix A.
+fn tdirect(p: &Params, y0: [f64; 6], t_end: f64, steps: usize) -> [f64; 6] {
+    let (k, xi, eps, al) = (p.kappa(), p.xi(), p.epsilon(), p.alpha());
+    let f = |y: &[f64; 6]| -> [f64; 6] {
+        let (d, dd, xd, td) = (y[0], y[3], y[4], y[5]);
+        let w = td - xd;
+        let mz = 1.0 - 15.0 / 8.0 * k * xi / d.powf(3.5);
+        let fz = -xi * dd / d.powf(1.5)
+            - k * xi / 4.0 * (21.0 * dd * dd / d.powf(4.5) - w * w / d.powf(3.5))
+            - al.cos();
+        let a = k * eps * xi / (12.0 * d.powf(2.5));
+        let fx = -2.0 * eps * xi / 3.0 * xd / d.sqrt()
+            - k * eps * xi / 6.0 * (19.0 / 4.0 * dd * xd - dd * td) / d.powf(3.5)
+            + (eps / 2.0).sqrt() * al.sin();
+        let ft = -4.0 * eps * xi / 3.0 * td / d.sqrt()
+            - k * eps * xi / 3.0 * (19.0 / 4.0 * dd * td - dd * xd) / d.powf(3.5);
+        // (1-a) X'' + a T'' = fx ; 2a X'' + (1-2a) T'' = ft
+        let det = (1.0 - a) * (1.0 - 2.0 * a) - 2.0 * a * a;
+        let xdd = (fx * (1.0 - 2.0 * a) - a * ft) / det;
+        let tdd = ((1.0 - a) * ft - 2.0 * a * fx) / det;
+        [dd, xd, td, fz / mz, xdd, tdd]
+    };
+    let h = t_end / steps as f64;
+    let mut y = y0;
+    let add = |y: &[f64; 6], k: &[f64; 6], c: f64| -> [f64; 6] {
+        std::array::from_fn(|i| y[i] + c * k[i])
+    };
+    for _ in 0..steps {
+        let k1 = f(&y);
+        let k2 = f(&add(&y, &k1, h / 2.0));
+        let k3 = f(&add(&y, &k2, h / 2.0));
+        let k4 = f(&add(&y, &k3, h));
+        y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    }
+    y
+}
+
+fn full_end(p: &Params, s: State, t_end: f64, n: usize, ip: InitialPressure) -> FullRun {
+    let opts = SolveOptions {
+        t_end,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    let fo = FullOptions {
+        n_grid: n,
+        initial_pressure: ip,
+        rtol: Some(1e-10),
+        atol: Some(1e-12),
+        ..FullOptions::default()
+    };
+    run(p, InitialState::new(s).unwrap(), &opts, &fo).unwrap()
+}
+
+/// kappa = 0: the rigid values (zeropara), (zerosig) and, with Delta' != 0,
+/// (zeroperp), to discretisation accuracy (second order in 1/N, measured).
+#[test]
+fn rigid_drags_converge_at_second_order() {
+    let (delta, xd, td) = (0.8, 2.0, 0.5);
+    let exact = Forces::asymptotic(delta, [0.0, xd, td], [0.0; 3], 0.0, 0.1);
+    let mut errs = Vec::new();
+    for n in [101, 201, 401] {
+        let f = steady_forces(delta, xd, td, 0.0, 0.1, &grid(n, 40.0)).unwrap();
+        assert!(
+            f.full.d_perp.abs() < 1e-12,
+            "steady normal drag {}",
+            f.full.d_perp
+        );
+        errs.push((
+            (f.full.d_p_par - exact.d_p_par).abs() / exact.d_p_par.abs(),
+            (f.full.d_sigma_par - exact.d_sigma_par).abs() / exact.d_sigma_par.abs(),
+        ));
+    }
+    assert!(errs[2].0 < 3e-4 && errs[2].1 < 1e-4, "{errs:?}");
+    for w in errs.windows(2) {
+        let o1 = (w[0].0 / w[1].0).log2();
+        let o2 = (w[0].1 / w[1].1).log2();
+        assert!(
+            (o1 - 2.0).abs() < 0.25 && (o2 - 2.0).abs() < 0.25,
+            "orders {o1} {o2}"
+        );
+    }
+    // normal approach: quasi-static pressure with Delta' = -0.5, (zeroperp)
+    let params = Params::new(0.0, 1.0, 0.0, 0.1).unwrap();
+    let film = Film::new(Grid::new(&grid(401, 40.0)).unwrap(), &params);
+    let n = film.n();
+    let mut z = vec![0.0; film.dim()];
+    z[n..n + 6].copy_from_slice(&[delta, 0.0, 0.0, -0.5, xd, td]);
+    let y = z[n..n + 6].to_vec();
+    newton_pressure(&film, &y, &mut z[..n]).unwrap();
+    let f = film.forces(&z).unwrap();
+    let exact = -1.5 * PI * (-0.5) / delta.powf(1.5);
+    assert!(
+        (f.d_perp - exact).abs() < 2e-4 * exact,
+        "{} vs {exact}",
+        f.d_perp
+    );
+}
+
+/// Steady sliding at small kappa: D_perp / kappa -> 3 pi / 8 (Delta =
+/// X_G' = 1, Theta' = 0; Eq. (3drag), Skotheim & Mahadevan), and the
+/// tangential drags have no O(kappa) correction: their change from kappa = 0
+/// scales like kappa^2 (ratio 4 when kappa halves).
+#[test]
+fn steady_small_kappa_limit() {
+    let g = grid(1601, 40.0);
+    let f0 = steady_forces(1.0, 1.0, 0.0, 0.0, 0.1, &g).unwrap();
+    let f1 = steady_forces(1.0, 1.0, 0.0, 0.01, 0.1, &g).unwrap();
+    let f2 = steady_forces(1.0, 1.0, 0.0, 0.005, 0.1, &g).unwrap();
+    let f3 = steady_forces(1.0, 1.0, 0.0, 0.0025, 0.1, &g).unwrap();
+    let lift = 3.0 * PI / 8.0;
+    // D/kappa = 3pi/8 + c1 kappa + c2 kappa^2: two Richardson steps to kappa = 0
+    let e1 = 2.0 * f2.full.d_perp / 0.005 - f1.full.d_perp / 0.01;
+    let e2 = 2.0 * f3.full.d_perp / 0.0025 - f2.full.d_perp / 0.005;
+    let extrap = e2 - (e1 - e2) / 3.0;
+    assert!((extrap - lift).abs() < 1e-4 * lift, "{extrap} vs {lift}");
+    assert!((f1.full.d_perp / 0.01 - lift).abs() < 2e-3 * lift);
+    for (a, b, c, name) in [
+        (
+            f0.full.d_sigma_par,
+            f1.full.d_sigma_par,
+            f2.full.d_sigma_par,
+            "sigma",
+        ),
+        (f0.full.d_p_par, f1.full.d_p_par, f2.full.d_p_par, "p_par"),
+    ] {
+        let ratio = (b - a) / (c - a);
+        assert!((ratio - 4.0).abs() < 0.2, "{name}: ratio {ratio}");
+        // and the O(kappa^2) change is small: no O(kappa) term
+        assert!((b - a).abs() < 0.05 * 0.01, "{name}: change {}", b - a);
+    }
+}
+
+/// Widening the domain does not change the drags (the far-field tails are
+/// added analytically): L = 20 and L = 80 agree to 5e-5 at N = 1601.
+#[test]
+fn drags_independent_of_domain_width() {
+    let a = steady_forces(0.9, 1.5, 0.3, 0.02, 0.1, &grid(1601, 20.0)).unwrap();
+    let b = steady_forces(0.9, 1.5, 0.3, 0.02, 0.1, &grid(1601, 80.0)).unwrap();
+    for (x, y) in [
+        (a.full.d_perp, b.full.d_perp),
+        (a.full.d_p_par, b.full.d_p_par),
+        (a.full.d_sigma_par, b.full.d_sigma_par),
+    ] {
+        assert!((x - y).abs() < 5e-5 * y.abs().max(0.01), "{x} vs {y}");
+    }
+}
+
+/// kappa = 0 (the index-1 DAE) reproduces the rigid equations of Appendix A
+/// (integrated independently), Fig. 4's dashed line.
+#[test]
+fn rigid_dynamics_match_appendix_a() {
+    let case = crate::Preset::Fig4Rigid.case();
+    let s = State {
+        x_g_dot: 1.0,
+        theta_dot: 0.5,
+        ..case.initial.state()
+    };
+    let r = full_end(&case.params, s, 2.0, 401, InitialPressure::Zero);
+    let y = r.trajectory.stop.state.to_array();
+    let e = tdirect(&case.params, s.to_array(), 2.0, 4000);
+    for i in [0, 3, 4, 5] {
+        assert!(
+            (y[i] - e[i]).abs() < 2e-4 * (e[i].abs() + 0.01),
+            "{i}: {} vs {}",
+            y[i],
+            e[i]
+        );
+    }
+}
+
+/// For small kappa, starting from the quasi-static pressure, the full model
+/// and (tdirect) agree to O(kappa^2): the difference of their kappa-induced
+/// changes falls by about 4 when kappa halves. (Subtracting the kappa = 0
+/// runs of each model removes the spatial discretisation error.)
+#[test]
+fn dynamics_agree_with_tdirect_to_second_order() {
+    let s = State {
+        delta: 1.0,
+        x_g_dot: 1.0,
+        theta_dot: 0.5,
+        ..State::default()
+    };
+    let t_end = 1.0;
+    let p0 = Params::new(FRAC_PI_4, 1.0, 0.0, 0.1).unwrap();
+    let full0 = full_end(&p0, s, t_end, 201, InitialPressure::QuasiStatic)
+        .trajectory
+        .stop
+        .state
+        .to_array();
+    let rig = tdirect(&p0, s.to_array(), t_end, 2000);
+    let mut errs = Vec::new();
+    for kappa in [0.01, 0.005] {
+        let p = p0.with_kappa(kappa).unwrap();
+        let fk = full_end(&p, s, t_end, 201, InitialPressure::QuasiStatic)
+            .trajectory
+            .stop
+            .state
+            .to_array();
+        let ak = tdirect(&p, s.to_array(), t_end, 2000);
+        let mut e: f64 = 0.0;
+        let mut change: f64 = 0.0;
+        for i in [0, 3, 4, 5] {
+            e = e.max(((fk[i] - full0[i]) - (ak[i] - rig[i])).abs());
+            change = change.max((ak[i] - rig[i]).abs());
+        }
+        // the O(kappa) effect itself is resolved: much larger than the error
+        assert!(
+            e < 0.15 * change,
+            "kappa {kappa}: error {e}, O(kappa) change {change}"
+        );
+        errs.push(e);
+    }
+    let ratio = errs[0] / errs[1];
+    eprintln!("tdirect comparison: errors {errs:?}, ratio {ratio}");
+    assert!((ratio - 4.0).abs() < 0.8, "error ratio {ratio} ({errs:?})");
+}
+
+/// A short Fig. 2 trajectory converges at second order under grid refinement.
+#[test]
+fn fig2_trajectory_converges_at_second_order() {
+    let case = crate::Preset::Fig2.case();
+    let s = case.initial.state();
+    let d: Vec<[f64; 6]> = [101, 201, 401]
+        .iter()
+        .map(|&n| {
+            full_end(&case.params, s, 1.0, n, InitialPressure::Zero)
+                .trajectory
+                .stop
+                .state
+                .to_array()
+        })
+        .collect();
+    for i in [0, 3, 4] {
+        let order = ((d[1][i] - d[0][i]) / (d[2][i] - d[1][i])).abs().log2();
+        assert!((order - 2.0).abs() < 0.35, "component {i}: order {order}");
+    }
+}
+
+/// The fluid volume in the domain changes only by the boundary fluxes.
+#[test]
+fn fluid_volume_is_conserved() {
+    let case = crate::Preset::Fig2.case();
+    let r = full_end(
+        &case.params,
+        case.initial.state(),
+        5.0,
+        201,
+        InitialPressure::Zero,
+    );
+    assert!(r.mass_defect < 1e-11, "mass defect {}", r.mass_defect);
+    assert_eq!(r.trajectory.stop.reason.name(), "end_time");
+}
+
+/// Snapshots are written as CSV (t,s,p,h) and H = Delta + s^2 + kappa P.
+#[test]
+fn snapshots_are_consistent_and_written() {
+    let case = crate::Preset::Fig2.case();
+    let opts = SolveOptions {
+        t_end: 0.5,
+        output: Output::Uniform(3),
+        ..SolveOptions::default()
+    };
+    let fo = FullOptions {
+        n_grid: 51,
+        snapshot_times: vec![0.0, 0.3],
+        ..FullOptions::default()
+    };
+    let r = run(&case.params, case.initial, &opts, &fo).unwrap();
+    assert_eq!(r.snapshots.len(), 2);
+    assert_eq!(r.trajectory.samples.len(), 3);
+    let sn = &r.snapshots[1];
+    assert_eq!(sn.t, 0.3);
+    assert!(sn.p.iter().all(|p| p.is_finite()));
+    let dir = std::env::temp_dir().join(format!("softlub-full-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("snap.csv");
+    write_snapshots_csv(&path, &r.snapshots).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.starts_with("t,s,p,h\n"));
+    assert_eq!(text.lines().count(), 1 + 2 * 51);
+    std::fs::remove_dir_all(&dir).unwrap();
+    let e = FullOptions {
+        snapshot_times: vec![1.0],
+        ..FullOptions::default()
+    }
+    .validate(0.5)
+    .unwrap_err();
+    assert!(e.to_string().contains("snapshot time"), "{e}");
+}
