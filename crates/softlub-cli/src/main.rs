@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod cmd_forces;
 mod cmd_predict;
 mod cmd_run;
 mod io;
@@ -23,6 +24,8 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Print every closed-form prediction of the paper for the parameters.
     Predict(cmd_predict::PredictArgs),
+    /// Steady drags from the full thin-film equation, beside Eq. (3drag).
+    Forces(cmd_forces::ForcesArgs),
 }
 
 fn main() -> ExitCode {
@@ -30,6 +33,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Run(a) => cmd_run::run(a),
         Command::Predict(a) => cmd_predict::run(a),
+        Command::Forces(a) => cmd_forces::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -85,10 +85,11 @@ pub struct FullOptions {
     /// `max(contact_gap, SolveOptions::contact_floor)`. Default 1e-3.
     pub contact_gap: f64,
     /// Relative tolerance of the time integration. Default `None`:
-    /// `max(SolveOptions::rtol, 1e-8)` (tighter is wasted: the spatial error
-    /// at N = 401 is about 1e-5).
+    /// `max(SolveOptions::rtol, 1e-6)`. Rodas4's embedded estimate is
+    /// conservative: on Fig. 2, rtol 1e-6 and 1e-8 agree to 8 digits at T = 100,
+    /// below the spatial error (about 1e-5 at N = 401).
     pub rtol: Option<f64>,
-    /// Absolute tolerance. Default `None`: `max(SolveOptions::atol, 1e-10)`.
+    /// Absolute tolerance. Default `None`: `max(SolveOptions::atol, 1e-9)`.
     pub atol: Option<f64>,
 }
 

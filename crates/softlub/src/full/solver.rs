@@ -156,8 +156,8 @@ pub fn run(
     let n = film.n();
     let m = film.dim();
     let xi = params.xi();
-    let rtol = full.rtol.unwrap_or(opts.rtol.max(1e-8));
-    let atol = full.atol.unwrap_or(opts.atol.max(1e-10));
+    let rtol = full.rtol.unwrap_or(opts.rtol.max(1e-6));
+    let atol = full.atol.unwrap_or(opts.atol.max(1e-9));
     let floor = full.contact_gap.max(opts.contact_floor);
     let lub = 1.0 / params.epsilon();
 
@@ -309,7 +309,7 @@ pub fn run(
                 break;
             }
             stats.jac_evals += 1;
-            ctx.rhs_evals += 12;
+            ctx.rhs_evals += 7;
             need_jac = false;
         }
         let target = targets[ti];

@@ -219,10 +219,10 @@ impl Film {
         f.iter().all(|v| v.is_finite())
     }
 
-    /// Jacobian of `F` at `z`: analytic for the pressure columns, central
+    /// Jacobian of `F` at `z`: analytic for the pressure columns, forward
     /// differences for the 6 rigid-body columns (which also carry the
     /// dependence of the boundary pressures on the velocities). `false` if an
-    /// evaluation failed. Costs 12 right-hand sides.
+    /// evaluation failed. Costs 7 right-hand sides.
     pub fn jacobian(&self, z: &[f64], jac: &mut Jac, work: &mut JacWork) -> bool {
         let n = self.n();
         let y = &z[n..n + 6];
@@ -258,25 +258,24 @@ impl Film {
         }
         jac.c[6 * n] = gb[2];
         jac.c[6 * n + n - 1] = -gb[3];
-        // rigid-body columns by central differences
+        // rigid-body columns by forward differences (6 extra right-hand sides)
         work.z.clear();
         work.z.extend_from_slice(z);
+        if !self.rhs(z, &mut work.f2, &mut work.p) {
+            return false;
+        }
         for k in 0..6 {
-            let e = 1e-6 * (1.0 + z[n + k].abs());
+            let e = 1e-7 * (1.0 + z[n + k].abs());
             work.z[n + k] = z[n + k] + e;
             if !self.rhs(&work.z, &mut work.f1, &mut work.p) {
                 return false;
             }
-            work.z[n + k] = z[n + k] - e;
-            if !self.rhs(&work.z, &mut work.f2, &mut work.p) {
-                return false;
-            }
             work.z[n + k] = z[n + k];
             for i in 0..n {
-                jac.b[k * n + i] = (work.f1[i] - work.f2[i]) / (2.0 * e);
+                jac.b[k * n + i] = (work.f1[i] - work.f2[i]) / e;
             }
             for r in 0..K {
-                jac.d[r * K + k] = (work.f1[n + r] - work.f2[n + r]) / (2.0 * e);
+                jac.d[r * K + k] = (work.f1[n + r] - work.f2[n + r]) / e;
             }
         }
         for i in 0..n {
@@ -390,6 +389,6 @@ mod tests {
                 worst = worst.max((fd - a[i][k]).abs() / (1.0 + fd.abs()));
             }
         }
-        assert!(worst < 1e-6, "worst relative Jacobian error {worst}");
+        assert!(worst < 2e-5, "worst relative Jacobian error {worst}");
     }
 }
