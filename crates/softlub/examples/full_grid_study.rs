@@ -21,15 +21,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "N", "L", "rtol", "steps", "rejected", "jac_evals", "time [s]", "Delta(10)", "X_G'(100)"
     );
     for (n, l, rtol) in [
-        (101, 40.0, 1e-8),
-        (201, 40.0, 1e-8),
-        (401, 40.0, 1e-8),
-        (801, 40.0, 1e-8),
-        (1601, 40.0, 1e-8),
-        (401, 80.0, 1e-8),
-        (401, 40.0, 1e-7),
-        (401, 40.0, 1e-6),
+        (101, 40.0, 1e-6),
         (201, 40.0, 1e-6),
+        (401, 40.0, 1e-6),
+        (801, 40.0, 1e-6),
+        (1601, 40.0, 1e-6),
+        (401, 80.0, 1e-6),
+        (401, 40.0, 1e-8),
     ] {
         let opts = SolveOptions {
             t_end: case.t_end,
@@ -88,6 +86,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for ip in [InitialPressure::Zero, InitialPressure::QuasiStatic] {
             let fo = FullOptions {
                 initial_pressure: ip,
+                snapshot_times: vec![c.t_end],
                 ..FullOptions::default()
             };
             let t0 = Instant::now();
@@ -115,6 +114,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .iter()
                 .map(|s| s.diag.deflection_ratio)
                 .fold(0.0, f64::max);
+            let xmin = tr
+                .samples
+                .iter()
+                .map(|s| s.state.x_g_dot)
+                .fold(f64::INFINITY, f64::min);
+            let hend = r
+                .snapshots
+                .last()
+                .map(|sn| sn.h.iter().cloned().fold(f64::INFINITY, f64::min))
+                .unwrap_or(f64::NAN);
+            println!("{:<12}   min X_G' {xmin:.4}, min H at T_end {hend:.4}", "");
             println!(
                 "{:<12} full {:<5}: stop {:<16} T = {:>8.4} Delta = {:>9.5} X_G' = {:>8.4} Theta' = {:>8.4} \
                  Delta in [{dmin:.4}, {dmax:.4}], mean(last 20%) {late_mean:.4}, max defl {hmin:.3}, {} steps, {:.3} s",
