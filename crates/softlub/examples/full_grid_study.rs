@@ -40,9 +40,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             rtol: Some(rtol),
             ..FullOptions::default()
         };
-        let t0 = Instant::now();
-        let r = full::run(&case.params, case.initial, &opts, &fo)?;
-        let dt = t0.elapsed().as_secs_f64();
+        // best of 3 (the machine is shared)
+        let mut dt = f64::INFINITY;
+        let mut r = None;
+        for _ in 0..3 {
+            let t0 = Instant::now();
+            r = Some(full::run(&case.params, case.initial, &opts, &fo)?);
+            dt = dt.min(t0.elapsed().as_secs_f64());
+        }
+        let r = r.expect("ran");
         let tr = &r.trajectory;
         let d10 = tr
             .samples

@@ -309,7 +309,7 @@ pub fn run(
                 break;
             }
             stats.jac_evals += 1;
-            ctx.rhs_evals += 7;
+            ctx.rhs_evals += 1;
             need_jac = false;
         }
         let target = targets[ti];

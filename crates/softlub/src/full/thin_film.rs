@@ -25,7 +25,7 @@
 
 use std::f64::consts::PI;
 
-use super::forces::{integral_gradients, integrals, rigid_pressure, Forces, Integrals};
+use super::forces::{integral_gradients, integrals, rigid_pressure, tails, Forces, Integrals};
 use super::grid::Grid;
 use crate::params::Params;
 
@@ -219,10 +219,9 @@ impl Film {
         f.iter().all(|v| v.is_finite())
     }
 
-    /// Jacobian of `F` at `z`: analytic for the pressure columns, forward
-    /// differences for the 6 rigid-body columns (which also carry the
-    /// dependence of the boundary pressures on the velocities). `false` if an
-    /// evaluation failed. Costs 7 right-hand sides.
+    /// Jacobian of `F` at `z`, analytic (the O(1) far-field tails by central
+    /// differences). `false` if an evaluation failed. Costs about two
+    /// right-hand sides.
     pub fn jacobian(&self, z: &[f64], jac: &mut Jac, work: &mut JacWork) -> bool {
         let n = self.n();
         let y = &z[n..n + 6];
@@ -258,26 +257,7 @@ impl Film {
         }
         jac.c[6 * n] = gb[2];
         jac.c[6 * n + n - 1] = -gb[3];
-        // rigid-body columns by forward differences (6 extra right-hand sides)
-        work.z.clear();
-        work.z.extend_from_slice(z);
-        if !self.rhs(z, &mut work.f2, &mut work.p) {
-            return false;
-        }
-        for k in 0..6 {
-            let e = 1e-7 * (1.0 + z[n + k].abs());
-            work.z[n + k] = z[n + k] + e;
-            if !self.rhs(&work.z, &mut work.f1, &mut work.p) {
-                return false;
-            }
-            work.z[n + k] = z[n + k];
-            for i in 0..n {
-                jac.b[k * n + i] = (work.f1[i] - work.f2[i]) / e;
-            }
-            for r in 0..K {
-                jac.d[r * K + k] = (work.f1[n + r] - work.f2[n + r]) / e;
-            }
-        }
+        self.state_columns(&work.p, y, jac);
         for i in 0..n {
             jac.b[6 * n + i] = 0.0;
         }
@@ -285,6 +265,141 @@ impl Film {
             jac.d[r * K + 6] = 0.0;
         }
         true
+    }
+
+    /// The 6 rigid-body columns of the Jacobian (`b` and `d`), analytic: the
+    /// pressure rows depend on `Delta` (through `H`), `Delta'`, and
+    /// `W = Theta' - X_G'`; the boundary pressures (tiltpres) on `Delta`,
+    /// `Delta'`, `W`; the drag integrals also on `V = X_G' + Theta'`.
+    fn state_columns(&self, p: &[f64], y: &[f64], jac: &mut Jac) {
+        let n = self.n();
+        let nn = n + 2;
+        let g = &self.grid;
+        let k = self.kappa;
+        let (delta, dd, xd, td) = (y[0], y[3], y[4], y[5]);
+        let w = td - xd;
+        let v = xd + td;
+        // primitive directions: 0 = Delta, 1 = Delta', 2 = W, 3 = V
+        let l = g.half_width();
+        let bnd = |s: f64| -> [f64; 4] {
+            let h = delta + s * s;
+            let pb = -(3.0 * dd + 2.0 * w * s) / (h * h);
+            [-2.0 * pb / h, -3.0 / (h * h), -2.0 * s / (h * h), 0.0]
+        };
+        let (b0, b1) = (bnd(-l), bnd(l));
+        // face quantities
+        let face = |f: usize| {
+            let d = g.d[f];
+            let sf = g.sf[f];
+            let (pa, pb) = (p[f], p[f + 1]);
+            let hf = delta + sf * sf + 0.5 * k * (pa + pb);
+            let dp = pb - pa;
+            let gd = -0.25 * hf * hf * dp / d + 0.5 * w; // dG/dDelta
+            let gw = 0.5 * hf; // dG/dW
+            let common = -0.125 * k * hf * hf * dp / d + 0.25 * w * k;
+            let dga = common + hf * hf * hf / (12.0 * d);
+            let dgb = common - hf * hf * hf / (12.0 * d);
+            (hf, dp, gd, gw, dga, dgb)
+        };
+        // residual rows
+        let mut prim_b = [[0.0; 4]; 0].to_vec();
+        prim_b.resize(n, [0.0; 4]);
+        let mut prev = face(0);
+        let first = prev;
+        let mut uz_d = 0.0; // d uz / d Delta at fixed P
+        let mut uz_v = 0.0; // d uz / d V
+        {
+            let (hf, dp, ..) = first;
+            uz_d += 0.5 * dp - v * g.d[0] / (hf * hf);
+            uz_v += g.d[0] / hf;
+        }
+        for i in 1..nn - 1 {
+            let cur = face(i);
+            let (hf, dp, ..) = cur;
+            uz_d += 0.5 * dp - v * g.d[i] / (hf * hf);
+            uz_v += g.d[i] / hf;
+            let r = &mut prim_b[i - 1];
+            r[0] = -(cur.2 - prev.2);
+            r[1] = -g.w[i];
+            r[2] = -(cur.3 - prev.3);
+            prev = cur;
+        }
+        let last = prev; // face N-2
+        for q in 0..4 {
+            prim_b[0][q] += first.4 * b0[q];
+            prim_b[n - 1][q] -= last.5 * b1[q];
+        }
+        // integrals: direct + boundary nodes + tails
+        let common = |f: usize, hf: f64, dp: f64| 0.25 * k * dp - 0.5 * k * v * g.d[f] / (hf * hf);
+        let duz_p0 = -0.5 * first.0 + common(0, first.0, first.1);
+        let duz_pn = 0.5 * last.0 + common(nn - 2, last.0, last.1);
+        let mut ip = [0.0; 4];
+        let mut isp = [0.0; 4];
+        let mut iuz = [0.0; 4];
+        for q in 0..4 {
+            ip[q] = g.w[0] * b0[q] + g.w[nn - 1] * b1[q];
+            isp[q] = g.w[0] * g.s[0] * b0[q] + g.w[nn - 1] * g.s[nn - 1] * b1[q];
+            iuz[q] = duz_p0 * b0[q] + duz_pn * b1[q];
+        }
+        iuz[0] += uz_d;
+        iuz[3] += uz_v;
+        // tails: central differences in (Delta, Delta', W, V)
+        let tail = |q: usize, e: f64| {
+            let mut a = [delta, dd, w, v];
+            a[q] += e;
+            let (x, t) = (0.5 * (a[3] - a[2]), 0.5 * (a[3] + a[2]));
+            tails(l, a[0], a[1], x, t)
+        };
+        for q in 0..4 {
+            let base = [delta, dd, w, v][q];
+            let e = 1e-5 * (1.0 + base.abs());
+            let (tp, tm) = (tail(q, e), tail(q, -e));
+            ip[q] += (tp.p - tm.p) / (2.0 * e);
+            isp[q] += (tp.sp - tm.sp) / (2.0 * e);
+            iuz[q] += (tp.uz - tm.uz) / (2.0 * e);
+        }
+        // Q = G_{1/2} - G_{N-3/2}
+        let mut iq = [0.0; 4];
+        iq[0] = first.2 - last.2;
+        iq[2] = first.3 - last.3;
+        for q in 0..4 {
+            iq[q] += first.4 * b0[q] - last.5 * b1[q];
+        }
+        let s2e = (2.0 * self.epsilon).sqrt();
+        let se2 = (self.epsilon / 2.0).sqrt();
+        let cz = 2.0 * self.xi / (3.0 * PI);
+        let cx = s2e * self.xi / (3.0 * PI);
+        let ct = 2.0 * s2e * self.xi / (3.0 * PI);
+        let acc = |q: usize| -> [f64; 3] {
+            [
+                cz * ip[q],
+                cx * (-s2e * isp[q] - se2 * iuz[q]),
+                ct * (-se2 * iuz[q]),
+            ]
+        };
+        // map primitive directions to y columns: Delta, -, -, Delta', X_G' = -W + V, Theta' = W + V
+        let combos: [[f64; 4]; 6] = [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0; 4],
+            [0.0; 4],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, -1.0, 1.0],
+            [0.0, 0.0, 1.0, 1.0],
+        ];
+        let a4: Vec<[f64; 3]> = (0..4).map(acc).collect();
+        jac.d.iter_mut().for_each(|x| *x = 0.0);
+        jac.d[3] = 1.0;
+        jac.d[K + 4] = 1.0;
+        jac.d[2 * K + 5] = 1.0;
+        for (col, c) in combos.iter().enumerate() {
+            for i in 0..n {
+                jac.b[col * n + i] = (0..4).map(|q| c[q] * prim_b[i][q]).sum();
+            }
+            for r in 0..3 {
+                jac.d[(3 + r) * K + col] = (0..4).map(|q| c[q] * a4[q][r]).sum();
+            }
+            jac.d[6 * K + col] = (0..4).map(|q| c[q] * iq[q]).sum();
+        }
     }
 
     /// Minimum gap `min_i (Delta + s_i^2 + kappa P_i)` for a full nodal pressure.
@@ -321,9 +436,7 @@ impl Film {
 #[derive(Debug, Clone)]
 pub(crate) struct JacWork {
     p: Vec<f64>,
-    z: Vec<f64>,
     f1: Vec<f64>,
-    f2: Vec<f64>,
     gp: Vec<f64>,
     gsp: Vec<f64>,
     guz: Vec<f64>,
@@ -334,9 +447,7 @@ impl JacWork {
         let n = film.n();
         Self {
             p: Vec::with_capacity(n + 2),
-            z: Vec::with_capacity(n + K),
             f1: vec![0.0; n + K],
-            f2: vec![0.0; n + K],
             gp: vec![0.0; n],
             gsp: vec![0.0; n],
             guz: vec![0.0; n],
@@ -389,6 +500,6 @@ mod tests {
                 worst = worst.max((fd - a[i][k]).abs() / (1.0 + fd.abs()));
             }
         }
-        assert!(worst < 2e-5, "worst relative Jacobian error {worst}");
+        assert!(worst < 1e-6, "worst relative Jacobian error {worst}");
     }
 }
