@@ -89,7 +89,8 @@ pub(crate) struct ArrowLu {
     c: Vec<f64>,     // C of A, K x n row-major
     s: [f64; K * K], // LU of the Schur complement D - C X
     perm: [usize; K],
-    tmp: Vec<f64>,
+    rows: Vec<usize>, // border rows with a nonzero C row
+    cols: Vec<usize>, // border columns with a nonzero B column
 }
 
 impl ArrowLu {
@@ -103,7 +104,8 @@ impl ArrowLu {
             c: vec![0.0; K * n],
             s: [0.0; K * K],
             perm: [0; K],
-            tmp: vec![0.0; n],
+            rows: Vec::with_capacity(K),
+            cols: Vec::with_capacity(K),
         }
     }
 
@@ -122,28 +124,42 @@ impl ArrowLu {
             if !(m.abs() > 1e-300) || !m.is_finite() {
                 return false;
             }
-            self.piv[i] = m;
+            self.piv[i] = 1.0 / m;
             self.cp[i] = -jac.up[i] / m;
         }
-        // X = T^{-1} B with B = -J_Pb
+        // X = T^{-1} B with B = -J_Pb (zero columns skipped)
+        self.cols.clear();
+        self.rows.clear();
         for k in 0..K {
-            let col = &mut self.x[k * n..(k + 1) * n];
-            for i in 0..n {
-                col[i] = -jac.b[k * n + i];
+            let bk = &jac.b[k * n..(k + 1) * n];
+            if bk.iter().any(|v| *v != 0.0) {
+                self.cols.push(k);
+                let col = &mut self.x[k * n..(k + 1) * n];
+                for i in 0..n {
+                    col[i] = -bk[i];
+                }
+                thomas_solve(&self.lo, &self.piv, &self.cp, col);
             }
-            thomas_solve(&self.lo, &self.piv, &self.cp, col);
-        }
-        for v in 0..K * n {
-            self.c[v] = -jac.c[v];
+            let ck = &jac.c[k * n..(k + 1) * n];
+            if ck.iter().any(|v| *v != 0.0) {
+                self.rows.push(k);
+                for i in 0..n {
+                    self.c[k * n + i] = -ck[i];
+                }
+            }
         }
         // Schur complement S = D - C X with D = shift I - J_bb
         for r in 0..K {
             for k in 0..K {
-                let mut v = -jac.d[r * K + k] + if r == k { mass[n + r] * shift } else { 0.0 };
-                let crow = &self.c[r * n..(r + 1) * n];
+                self.s[r * K + k] =
+                    -jac.d[r * K + k] + if r == k { mass[n + r] * shift } else { 0.0 };
+            }
+        }
+        for &r in &self.rows {
+            let crow = &self.c[r * n..(r + 1) * n];
+            for &k in &self.cols {
                 let xcol = &self.x[k * n..(k + 1) * n];
-                v -= crow.iter().zip(xcol).map(|(a, b)| a * b).sum::<f64>();
-                self.s[r * K + k] = v;
+                self.s[r * K + k] -= crow.iter().zip(xcol).map(|(a, b)| a * b).sum::<f64>();
             }
         }
         lu_dense(&mut self.s, &mut self.perm)
@@ -154,26 +170,27 @@ impl ArrowLu {
         let n = self.n;
         let (rp, rb) = r.split_at_mut(n);
         thomas_solve(&self.lo, &self.piv, &self.cp, rp);
-        for k in 0..K {
+        for &k in &self.rows {
             let crow = &self.c[k * n..(k + 1) * n];
             rb[k] -= crow.iter().zip(rp.iter()).map(|(a, b)| a * b).sum::<f64>();
         }
         lu_solve(&self.s, &self.perm, rb);
-        self.tmp.iter_mut().for_each(|v| *v = 0.0);
-        for k in 0..K {
+        for &k in &self.cols {
             let xcol = &self.x[k * n..(k + 1) * n];
-            for i in 0..n {
-                rp[i] -= xcol[i] * rb[k];
+            let uk = rb[k];
+            for (r, x) in rp.iter_mut().zip(xcol) {
+                *r -= x * uk;
             }
         }
     }
 }
 
-fn thomas_solve(lo: &[f64], piv: &[f64], cp: &[f64], r: &mut [f64]) {
+/// Tridiagonal solve with the Thomas factors (`inv_piv` = inverse pivots).
+fn thomas_solve(lo: &[f64], inv_piv: &[f64], cp: &[f64], r: &mut [f64]) {
     let n = r.len();
-    r[0] /= piv[0];
+    r[0] *= inv_piv[0];
     for i in 1..n {
-        r[i] = (r[i] - lo[i] * r[i - 1]) / piv[i];
+        r[i] = (r[i] - lo[i] * r[i - 1]) * inv_piv[i];
     }
     for i in (0..n - 1).rev() {
         r[i] -= cp[i] * r[i + 1];
