@@ -3,8 +3,8 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use serde_json::json;
-use softlub::full::{steady_forces, GridOptions};
+use serde_json::{json, Value};
+use softlub::full::{steady_forces, GridOptions, SteadyForces};
 
 use crate::cmd_run::jnum;
 
@@ -41,17 +41,11 @@ pub struct ForcesArgs {
     pub json: bool,
 }
 
-/// Entry point of `softlub forces`.
-pub fn run(a: &ForcesArgs) -> Result<()> {
-    let grid = GridOptions {
-        n_grid: a.n_grid,
-        half_width: a.half_width,
-        ..GridOptions::default()
-    };
-    let f = steady_forces(a.delta, a.x_dot, a.theta_dot, a.kappa, a.epsilon, &grid)
-        .context("steady forces")?;
-    if a.json {
-        let v = json!({
+/// The JSON document printed by `softlub forces --json`: keys `d_perp`,
+/// `d_p_par`, `d_sigma_par`, `asymptotic.{d_perp, d_p_par, d_sigma_par}`,
+/// `deflection_ratio`, `input`.
+pub fn forces_json(a: &ForcesArgs, f: &SteadyForces) -> Value {
+    json!({
             "d_perp": jnum(f.full.d_perp),
             "d_p_par": jnum(f.full.d_p_par),
             "d_sigma_par": jnum(f.full.d_sigma_par),
@@ -66,8 +60,20 @@ pub fn run(a: &ForcesArgs) -> Result<()> {
                 "kappa": a.kappa, "epsilon": a.epsilon,
                 "n_grid": a.n_grid, "half_width": a.half_width,
             },
-        });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+    })
+}
+
+/// Entry point of `softlub forces`.
+pub fn run(a: &ForcesArgs) -> Result<()> {
+    let grid = GridOptions {
+        n_grid: a.n_grid,
+        half_width: a.half_width,
+        ..GridOptions::default()
+    };
+    let f = steady_forces(a.delta, a.x_dot, a.theta_dot, a.kappa, a.epsilon, &grid)
+        .context("steady forces")?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&forces_json(a, &f))?);
     } else {
         println!(
             "steady motion: Delta = {}, X_G' = {}, Theta' = {}, kappa = {}, epsilon = {} (N = {}, L = {})",
@@ -92,4 +98,60 @@ pub fn run(a: &ForcesArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        a: ForcesArgs,
+    }
+
+    /// `--json` has the keys of issue 6 and the lift of a slow slider is
+    /// 3 pi kappa / 8 (Eq. (3drag)) to within O(kappa).
+    #[test]
+    fn json_keys_and_values() {
+        let cli = Cli::parse_from([
+            "forces",
+            "--delta",
+            "1",
+            "--x-dot",
+            "1",
+            "--theta-dot",
+            "0",
+            "--kappa",
+            "0.001",
+            "--epsilon",
+            "0.1",
+            "--n-grid",
+            "801",
+            "--json",
+        ]);
+        let a = cli.a;
+        let g = GridOptions {
+            n_grid: a.n_grid,
+            half_width: a.half_width,
+            ..GridOptions::default()
+        };
+        let f = steady_forces(a.delta, a.x_dot, a.theta_dot, a.kappa, a.epsilon, &g).unwrap();
+        let v = forces_json(&a, &f);
+        for k in ["d_perp", "d_p_par", "d_sigma_par"] {
+            assert!(v[k].is_f64(), "{k}");
+            assert!(v["asymptotic"][k].is_f64(), "asymptotic.{k}");
+        }
+        let lift = 3.0 * std::f64::consts::PI / 8.0 * 1e-3;
+        assert!((v["d_perp"].as_f64().unwrap() - lift).abs() < 1e-3 * lift + 1e-6);
+        assert_eq!(v["asymptotic"]["d_sigma_par"].as_f64().unwrap(), 0.0);
+    }
+
+    #[test]
+    fn bad_delta_is_named() {
+        let cli = Cli::parse_from(["forces", "--delta", "-1"]);
+        let e = run(&cli.a).unwrap_err();
+        assert!(format!("{e:#}").contains("invalid delta = -1"), "{e:#}");
+    }
 }

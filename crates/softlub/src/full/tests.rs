@@ -309,3 +309,138 @@ fn snapshots_are_consistent_and_written() {
     .unwrap_err();
     assert!(e.to_string().contains("snapshot time"), "{e}");
 }
+
+/// Issue 6, Fig. 4: without the expansion there is no enhanced-sedimentation
+/// singularity. The full model passes the asymptotic singular height
+/// Delta_c1 = (15 kappa xi / 8)^(2/7) = 0.620 smoothly and runs to T = 2;
+/// `Delta` falls below the rigid-wall value (the wall is indented) but the
+/// actual minimum gap stays above the rigid-wall gap.
+#[test]
+fn issue6_fig4_has_no_singularity_in_the_full_model() {
+    let case = crate::Preset::Fig4.case();
+    let opts = SolveOptions {
+        t_end: case.t_end,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    let fo = FullOptions {
+        n_grid: 201,
+        snapshot_times: vec![case.t_end],
+        ..FullOptions::default()
+    };
+    let r = run(&case.params, case.initial, &opts, &fo).unwrap();
+    assert_eq!(r.trajectory.stop.reason.name(), "end_time");
+    assert!(r.breakdown.is_none());
+    let d_c1 = (15.0 * 0.1 * 1.0 / 8.0f64).powf(2.0 / 7.0);
+    let rigid = tdirect(
+        &crate::Preset::Fig4Rigid.case().params,
+        case.initial.state().to_array(),
+        2.0,
+        4000,
+    );
+    let delta = r.trajectory.stop.state.delta;
+    assert!(
+        delta < d_c1 && delta < rigid[0],
+        "Delta(2) = {delta}, rigid {}",
+        rigid[0]
+    );
+    let hmin = r.snapshots[0]
+        .h
+        .iter()
+        .cloned()
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        hmin > rigid[0],
+        "min H(2) = {hmin} vs rigid gap {}",
+        rigid[0]
+    );
+}
+
+/// The terminal sliding state of Fig. 7 in the full dynamics is a steady
+/// solution of the (independent) steady solver: the steady drags at that
+/// state balance gravity, `(2 xi/(3 pi)) D_perp = cos(alpha)`,
+/// `D_p_par + D_sigma_par = -(3 pi/(2 xi)) sin(alpha)`, `D_sigma_par = 0`.
+#[test]
+fn fig7_terminal_state_is_a_steady_solution() {
+    let case = crate::Preset::Fig7.case();
+    let r = full_end(
+        &case.params,
+        case.initial.state(),
+        case.t_end,
+        201,
+        InitialPressure::Zero,
+    );
+    let s = r.trajectory.stop.state;
+    assert!(
+        s.delta_dot.abs() < 1e-6,
+        "not steady: Delta' = {}",
+        s.delta_dot
+    );
+    let f = steady_forces(s.delta, s.x_g_dot, s.theta_dot, 0.1, 0.1, &grid(201, 40.0)).unwrap();
+    let (xi, al) = (case.params.xi(), case.params.alpha());
+    let fz = 2.0 * xi / (3.0 * PI) * f.full.d_perp;
+    assert!((fz - al.cos()).abs() < 1e-5, "{fz} vs {}", al.cos());
+    let fx = f.full.d_p_par + f.full.d_sigma_par;
+    assert!((fx + 1.5 * PI / xi * al.sin()).abs() < 1e-4, "{fx}");
+    assert!(f.full.d_sigma_par.abs() < 1e-5, "{}", f.full.d_sigma_par);
+    // and it is not the paper's Delta_inf = 0.524 (Eq. (ssh)): the full model slides lower
+    assert!((s.delta - 0.2433).abs() < 2e-3, "Delta_inf = {}", s.delta);
+}
+
+/// Physics notes §4: the far-field treatment matters. With `P(+-L) = 0`
+/// instead of the rigid asymptotics, and without the analytic tails, the
+/// tangential drag at L = 40 is off by about 1-3 %; with both it is exact to
+/// discretisation accuracy.
+#[test]
+fn far_field_treatment_matters_at_l40() {
+    let (delta, xd, td) = (1.0, 1.0, 0.0);
+    let params = Params::new(0.0, 1.0, 0.0, 0.1).unwrap();
+    let film = Film::new(Grid::new(&grid(1601, 40.0)).unwrap(), &params);
+    let n = film.n();
+    let y = [delta, 0.0, 0.0, 0.0, xd, td];
+    // solve the (linear, kappa = 0) pressure equation with P(+-L) = 0
+    let mut full = vec![0.0; n + 2];
+    let mut r = vec![0.0; n];
+    let (mut lo, mut di, mut up) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    film.residual(&full, &y, &mut r, Some((&mut lo, &mut di, &mut up)))
+        .unwrap();
+    let mut x: Vec<f64> = r.iter().map(|v| -v).collect();
+    let mut cp = vec![0.0; n];
+    let mut piv = vec![0.0; n];
+    for i in 0..n {
+        piv[i] = if i == 0 {
+            di[0]
+        } else {
+            di[i] - lo[i] * cp[i - 1]
+        };
+        cp[i] = up[i] / piv[i];
+    }
+    x[0] /= piv[0];
+    for i in 1..n {
+        x[i] = (x[i] - lo[i] * x[i - 1]) / piv[i];
+    }
+    for i in (0..n - 1).rev() {
+        x[i] -= cp[i] * x[i + 1];
+    }
+    full[1..n + 1].copy_from_slice(&x);
+    let sp_dirichlet0: f64 = (0..n + 2)
+        .map(|i| film.grid.w[i] * film.grid.s[i] * full[i])
+        .sum();
+    let exact_sp = -(td - xd) * PI / delta.sqrt(); // from (zeropara)
+    let good = steady_forces(delta, xd, td, 0.0, 0.1, &grid(1601, 40.0)).unwrap();
+    let good_sp = good.full.d_p_par / -(0.2f64).sqrt();
+    let rel_good = (good_sp - exact_sp).abs() / exact_sp.abs();
+    let rel_zero_bc_no_tail = (sp_dirichlet0 - exact_sp).abs() / exact_sp.abs();
+    let tail = super::forces::tails(40.0, delta, 0.0, xd, td).sp;
+    let rel_zero_bc = (sp_dirichlet0 + tail - exact_sp).abs() / exact_sp.abs();
+    eprintln!(
+        "int s P ds: exact {exact_sp}, full treatment {good_sp} ({rel_good:.1e}), \
+         P(L)=0 with tails ({rel_zero_bc:.2e}), P(L)=0 without tails ({rel_zero_bc_no_tail:.2e})"
+    );
+    assert!(rel_good < 2e-5);
+    assert!(rel_zero_bc > 0.005 && rel_zero_bc < 0.03, "{rel_zero_bc}");
+    assert!(
+        rel_zero_bc_no_tail > 0.03 && rel_zero_bc_no_tail < 0.1,
+        "{rel_zero_bc_no_tail}"
+    );
+}
