@@ -444,3 +444,53 @@ fn far_field_treatment_matters_at_l40() {
         "{rel_zero_bc_no_tail}"
     );
 }
+
+/// The Rodas4/arrowhead integrator agrees with an independent explicit
+/// integrator (the crate's DOP853) on the same semi-discrete system
+/// `z' = M^{-1} F(z)` (small grid and domain so that the explicit method
+/// copes with the stiffness).
+#[test]
+fn rodas_matches_dop853_on_the_semi_discrete_system() {
+    use crate::solve::dop853::Dop853;
+    const DIM: usize = 29 + 7;
+    let case = crate::Preset::Fig2.case();
+    let fo = FullOptions {
+        n_grid: 31,
+        half_width: 5.0,
+        rtol: Some(1e-11),
+        atol: Some(1e-13),
+        ..FullOptions::default()
+    };
+    let opts = SolveOptions {
+        t_end: 0.5,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    let r = run(&case.params, case.initial, &opts, &fo).unwrap();
+    let film = Film::new(Grid::new(&fo.grid()).unwrap(), &case.params);
+    assert_eq!(film.dim(), DIM);
+    let mass = film.mass();
+    let mut pb = Vec::new();
+    let mut rhs = |_t: f64, z: &[f64; DIM], dz: &mut [f64; DIM]| -> bool {
+        let ok = film.rhs(z, dz, &mut pb);
+        for i in 0..DIM {
+            dz[i] /= mass[i];
+        }
+        ok
+    };
+    let mut z0 = [0.0; DIM];
+    z0[29..35].copy_from_slice(&case.initial.state().to_array());
+    let mut d = Dop853::new(&mut rhs, 0.0, z0, 1e-12, 1e-14).unwrap();
+    while d.t() < 0.5 {
+        d.step(&mut rhs, 0.5, f64::INFINITY).unwrap();
+    }
+    let a = r.trajectory.stop.state.to_array();
+    for i in [0, 3, 4, 5] {
+        assert!(
+            (a[i] - d.y()[29 + i]).abs() < 1e-8,
+            "{i}: {} vs {}",
+            a[i],
+            d.y()[29 + i]
+        );
+    }
+}
