@@ -210,8 +210,11 @@ fn dynamics_agree_with_tdirect_to_second_order() {
         .state
         .to_array();
     let rig = tdirect(&p0, s.to_array(), t_end, 2000);
-    let mut errs = Vec::new();
-    for kappa in [0.01, 0.005] {
+    // per component: the normal block (Delta, Delta') and the tangential one
+    // (X_G', Theta'), whose O(kappa) terms carry a factor eps and are much smaller
+    let mut errs = vec![[0.0; 6]; 2];
+    let mut changes = vec![[0.0; 6]; 2];
+    for (j, kappa) in [0.01, 0.005].into_iter().enumerate() {
         let p = p0.with_kappa(kappa).unwrap();
         let fk = full_end(&p, s, t_end, 201, InitialPressure::QuasiStatic)
             .trajectory
@@ -219,22 +222,24 @@ fn dynamics_agree_with_tdirect_to_second_order() {
             .state
             .to_array();
         let ak = tdirect(&p, s.to_array(), t_end, 2000);
-        let mut e: f64 = 0.0;
-        let mut change: f64 = 0.0;
         for i in [0, 3, 4, 5] {
-            e = e.max(((fk[i] - full0[i]) - (ak[i] - rig[i])).abs());
-            change = change.max((ak[i] - rig[i]).abs());
+            errs[j][i] = ((fk[i] - full0[i]) - (ak[i] - rig[i])).abs();
+            changes[j][i] = (ak[i] - rig[i]).abs();
         }
-        // the O(kappa) effect itself is resolved: much larger than the error
-        assert!(
-            e < 0.15 * change,
-            "kappa {kappa}: error {e}, O(kappa) change {change}"
-        );
-        errs.push(e);
     }
-    let ratio = errs[0] / errs[1];
-    eprintln!("tdirect comparison: errors {errs:?}, ratio {ratio}");
-    assert!((ratio - 4.0).abs() < 0.8, "error ratio {ratio} ({errs:?})");
+    for i in [0, 3, 4, 5] {
+        let ratio = errs[0][i] / errs[1][i];
+        eprintln!(
+            "tdirect comparison, component {i}: O(kappa) change {:.3e}, errors {:.3e} {:.3e}, ratio {ratio:.3}",
+            changes[0][i], errs[0][i], errs[1][i]
+        );
+        // the O(kappa) effect itself is resolved: much larger than the error
+        assert!(errs[0][i] < 0.15 * changes[0][i], "component {i}");
+        assert!(
+            (ratio - 4.0).abs() < 0.8,
+            "component {i}: error ratio {ratio}"
+        );
+    }
 }
 
 /// A short Fig. 2 trajectory converges at second order under grid refinement.
