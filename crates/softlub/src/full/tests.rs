@@ -212,8 +212,8 @@ fn dynamics_agree_with_tdirect_to_second_order() {
     let rig = tdirect(&p0, s.to_array(), t_end, 2000);
     // per component: the normal block (Delta, Delta') and the tangential one
     // (X_G', Theta'), whose O(kappa) terms carry a factor eps and are much smaller
-    let mut errs = vec![[0.0; 6]; 2];
-    let mut changes = vec![[0.0; 6]; 2];
+    let mut errs = [[0.0; 6]; 2];
+    let mut changes = [[0.0; 6]; 2];
     for (j, kappa) in [0.01, 0.005].into_iter().enumerate() {
         let p = p0.with_kappa(kappa).unwrap();
         let fk = full_end(&p, s, t_end, 201, InitialPressure::QuasiStatic)
