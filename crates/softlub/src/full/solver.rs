@@ -229,7 +229,6 @@ pub fn run(
                   z: &[f64],
                   samples: &mut Vec<Sample>,
                   snapshots: &mut Vec<Snapshot>,
-                  warnings: &mut Vec<Warning>,
                   pbuf: &mut Vec<f64>| {
         let is_sample = sample_times
             .iter()
@@ -249,12 +248,17 @@ pub fn run(
         {
             snapshots.push(snapshot(&film, t, z, pbuf));
         }
+    };
+
+    // validity warnings, checked after every accepted step
+    let warn = |t: f64, z: &[f64], warnings: &mut Vec<Warning>, pbuf: &mut Vec<f64>| {
+        let diag = diagnostics(&film, xi, z, pbuf);
         if diag.deflection_ratio > 0.1 && !warnings.iter().any(|w| w.code == "large_deflection") {
             warnings.push(Warning {
                 code: "large_deflection",
                 t,
                 message: format!(
-                    "wall deflection kappa max|P| / Delta = {:.3} > 0.1 at T = {t:.4}: \
+                    "wall deflection kappa max|P| / min H = {:.3} > 0.1 at T = {t:.4}: \
                      the first-order asymptotic model is not reliable here",
                     diag.deflection_ratio
                 ),
@@ -275,14 +279,8 @@ pub fn run(
     };
 
     let mut t = 0.0;
-    record(
-        0.0,
-        &z,
-        &mut samples,
-        &mut snapshots,
-        &mut warnings,
-        &mut pbuf,
-    );
+    record(0.0, &z, &mut samples, &mut snapshots, &mut pbuf);
+    warn(0.0, &z, &mut warnings, &mut pbuf);
     let mut ti = 0;
     let mut h = 1e-5 * t_end.min(1.0);
     let mut need_jac = true;
@@ -386,6 +384,7 @@ pub fn run(
             stats.steps += 1;
             t += b;
             z.copy_from_slice(&zb);
+            warn(t, &z, &mut warnings, &mut pbuf);
             stop_reason = if contact {
                 StopReason::Contact { floor }
             } else {
@@ -408,15 +407,9 @@ pub fn run(
         mass_defect = mass_defect.max(defect);
         let fac = (0.9 * err.max(1e-10).powf(-0.25)).clamp(0.2, 6.0);
         h = if hit { h.max(hs) } else { hs * fac };
+        warn(t, &z, &mut warnings, &mut pbuf);
         if hit {
-            record(
-                t,
-                &z,
-                &mut samples,
-                &mut snapshots,
-                &mut warnings,
-                &mut pbuf,
-            );
+            record(t, &z, &mut samples, &mut snapshots, &mut pbuf);
             ti += 1;
         }
     }

@@ -499,3 +499,44 @@ fn rodas_matches_dop853_on_the_semi_discrete_system() {
         );
     }
 }
+
+/// Events are located on the event surface: contact at `min H = floor`
+/// (rigid wall, heavy cylinder) and lubrication lost at `Delta = 1/eps`
+/// (fast slider thrown off by the elastohydrodynamic lift).
+#[test]
+fn events_are_located() {
+    let opts = SolveOptions {
+        t_end: 20.0,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    let fo = FullOptions {
+        n_grid: 201,
+        snapshot_times: vec![],
+        ..FullOptions::default()
+    };
+    let heavy = Params::new(0.0, 0.01, 0.0, 0.1).unwrap();
+    let r = run(&heavy, InitialState::default(), &opts, &fo).unwrap();
+    let st = r.trajectory.stop;
+    assert_eq!(st.reason.name(), "contact");
+    // kappa = 0: min H = Delta
+    assert!((st.state.delta - 1e-3).abs() < 1e-10, "{}", st.state.delta);
+    assert!(st.t > 1.0 && st.t < 2.0, "{}", st.t);
+
+    let fast = Params::new(0.0, 10.0, 0.1, 0.1).unwrap();
+    let s = State {
+        delta: 1.0,
+        x_g_dot: 100.0,
+        ..State::default()
+    };
+    let r = run(&fast, InitialState::new(s).unwrap(), &opts, &fo).unwrap();
+    let st = r.trajectory.stop;
+    assert_eq!(st.reason.name(), "lubrication_lost");
+    assert!((st.state.delta - 10.0).abs() < 1e-8, "{}", st.state.delta);
+    assert_eq!(r.trajectory.samples.last().unwrap().t, st.t);
+    assert!(r
+        .trajectory
+        .warnings
+        .iter()
+        .any(|w| w.code == "large_deflection"));
+}
