@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod cmd_forces;
 mod cmd_predict;
 mod cmd_run;
 mod cmd_units;
@@ -26,6 +27,8 @@ enum Command {
     Predict(cmd_predict::PredictArgs),
     /// SI inputs to epsilon, xi, kappa, scales, wall regime and validity checks.
     Units(cmd_units::UnitsArgs),
+    /// Steady drags from the full thin-film equation, beside Eq. (3drag).
+    Forces(cmd_forces::ForcesArgs),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +37,7 @@ fn main() -> ExitCode {
         Command::Run(a) => cmd_run::run(a),
         Command::Predict(a) => cmd_predict::run(a),
         Command::Units(a) => cmd_units::run(a),
+        Command::Forces(a) => cmd_forces::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
