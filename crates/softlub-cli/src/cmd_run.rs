@@ -33,6 +33,12 @@ pub struct RunArgs {
     /// Times for `--pressure-out` (comma separated; default: 5 times spread over the run).
     #[arg(long, value_delimiter = ',')]
     pub pressure_times: Option<Vec<f64>>,
+    /// Full model: times of pressure/gap snapshots P(s), H(s) (comma separated).
+    #[arg(long, value_delimiter = ',')]
+    pub snapshots: Option<Vec<f64>>,
+    /// Full model: CSV file for the snapshots (columns t, s, p, h).
+    #[arg(long, default_value = "snapshots.csv")]
+    pub snapshots_out: PathBuf,
 }
 
 /// Units of the written trajectory.
@@ -44,8 +50,32 @@ pub enum Units {
     Si,
 }
 
-/// Integrate the model chosen in `setup`.
+/// Integrate the model chosen in `setup` (the full model without snapshots).
 pub fn integrate(setup: &Setup) -> Result<Run> {
+    Ok(integrate_with_snapshots(setup, &[])?.0)
+}
+
+/// Integrate, with full-model pressure snapshots at `snapshots` (ignored by
+/// the ODE models, which have no pressure field).
+pub fn integrate_with_snapshots(
+    setup: &Setup,
+    snapshots: &[f64],
+) -> Result<(Run, Vec<softlub::full::Snapshot>)> {
+    if setup.model == ModelChoice::Full {
+        let opts = softlub::full::FullOptions {
+            snapshot_times: snapshots.to_vec(),
+            ..setup.full.clone()
+        };
+        let fr = softlub::full::run(&setup.params, setup.initial, &setup.opts, &opts)?;
+        let shape = softlub::solve::Shape::from_samples(&fr.trajectory.samples);
+        return Ok((
+            Run {
+                trajectory: fr.trajectory,
+                shape,
+            },
+            fr.snapshots,
+        ));
+    }
     let r = match setup.model {
         ModelChoice::Asymptotic => {
             solve(&Asymptotic::new(setup.params), setup.initial, &setup.opts)?
@@ -54,8 +84,9 @@ pub fn integrate(setup: &Setup) -> Result<Run> {
         ModelChoice::OrderReduced => {
             solve(&OrderReduced::new(setup.params), setup.initial, &setup.opts)?
         }
+        ModelChoice::Full => unreachable!("handled above"),
     };
-    Ok(r)
+    Ok((r, Vec::new()))
 }
 
 /// CSV columns of a trajectory, in order.
@@ -301,7 +332,14 @@ pub fn pressure_csv(r: &Run, times: Option<&[f64]>) -> String {
 /// Entry point of `softlub run`.
 pub fn run(a: &RunArgs) -> Result<()> {
     let setup = a.params.setup()?;
-    let r = integrate(&setup)?;
+    if a.snapshots.is_some() && setup.model != ModelChoice::Full {
+        anyhow::bail!("--snapshots needs --model full (the ODE models have no pressure field)");
+    }
+    let (r, snaps) = integrate_with_snapshots(&setup, a.snapshots.as_deref().unwrap_or(&[]))?;
+    if a.snapshots.is_some() {
+        softlub::full::write_snapshots_csv(&a.snapshots_out, &snaps)
+            .map_err(|e| anyhow::anyhow!("writing {}: {e}", a.snapshots_out.display()))?;
+    }
     let si = match a.units {
         Units::Si => Some(setup.conversion.as_ref().ok_or_else(|| {
             anyhow::anyhow!("--units si needs a config with a [physical] table (see examples/)")

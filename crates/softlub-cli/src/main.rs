@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod cmd_compare;
 mod cmd_forces;
 mod cmd_predict;
 mod cmd_run;
@@ -27,6 +28,8 @@ enum Command {
     Predict(cmd_predict::PredictArgs),
     /// SI inputs to epsilon, xi, kappa, scales, wall regime and validity checks.
     Units(cmd_units::UnitsArgs),
+    /// Asymptotic, order-reduced and full thin-film models side by side.
+    Compare(cmd_compare::CompareArgs),
     /// Steady drags from the full thin-film equation, beside Eq. (3drag).
     Forces(cmd_forces::ForcesArgs),
 }
@@ -38,6 +41,7 @@ fn main() -> ExitCode {
         Command::Predict(a) => cmd_predict::run(a),
         Command::Units(a) => cmd_units::run(a),
         Command::Forces(a) => cmd_forces::run(a),
+        Command::Compare(a) => cmd_compare::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

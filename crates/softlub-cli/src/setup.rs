@@ -19,6 +19,18 @@ pub enum ModelChoice {
     Rigid,
     /// (tdirect) with order reduction (no mass matrix).
     OrderReduced,
+    /// The full thin-film model, no expansion in kappa (physics notes §4).
+    Full,
+}
+
+/// Initial pressure of the full model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InitialPressureChoice {
+    /// P(s, 0) = 0: an undeformed wall.
+    Zero,
+    /// The rigid quasi-static pressure (tiltpres) of the initial velocities.
+    QuasiStatic,
 }
 
 /// Flags that set the parameters, initial state and solver options.
@@ -83,9 +95,18 @@ pub struct ParamArgs {
     /// (increasing, within [0, t_end]).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub times: Option<Vec<f64>>,
-    /// Model: asymptotic (default), rigid, order-reduced.
+    /// Model: asymptotic (default), rigid, order-reduced, full.
     #[arg(long, value_enum)]
     pub model: Option<ModelChoice>,
+    /// Full model: grid nodes (default 401).
+    #[arg(long)]
+    pub n_grid: Option<usize>,
+    /// Full model: domain half-width L in s = X - X_G (default 40).
+    #[arg(long)]
+    pub half_width: Option<f64>,
+    /// Full model: initial pressure, zero (default) or quasi-static.
+    #[arg(long, value_enum)]
+    pub initial_pressure: Option<InitialPressureChoice>,
 }
 
 /// The same settings as a TOML config file; unknown keys are an error.
@@ -112,6 +133,9 @@ pub struct Config {
     pub samples: Option<usize>,
     pub times: Option<Vec<f64>>,
     pub model: Option<ModelChoice>,
+    pub n_grid: Option<usize>,
+    pub half_width: Option<f64>,
+    pub initial_pressure: Option<InitialPressureChoice>,
     /// SI inputs (issue 4); replace the dimensionless parameters and initial state.
     pub physical: Option<softlub::units::PhysicalInput>,
 }
@@ -153,6 +177,9 @@ impl Config {
             samples: o.samples.or(self.samples),
             times: o.times.or(self.times),
             model: o.model.or(self.model),
+            n_grid: o.n_grid.or(self.n_grid),
+            half_width: o.half_width.or(self.half_width),
+            initial_pressure: o.initial_pressure.or(self.initial_pressure),
             physical: match (self.physical, o.physical) {
                 (Some(a), Some(b)) => Some(a.overlay(b)),
                 (a, b) => b.or(a),
@@ -183,6 +210,9 @@ impl From<&ParamArgs> for Config {
             samples: a.samples,
             times: a.times.clone(),
             model: a.model,
+            n_grid: a.n_grid,
+            half_width: a.half_width,
+            initial_pressure: a.initial_pressure,
             physical: None,
         }
     }
@@ -198,6 +228,8 @@ pub struct Setup {
     pub model: ModelChoice,
     /// The SI conversion when the config had a `[physical]` table.
     pub conversion: Option<softlub::units::Conversion>,
+    /// Options of the full model (used with `model = full`).
+    pub full: softlub::full::FullOptions,
 }
 
 /// Default case when no preset is given: the Fig. 7 parameters.
@@ -298,6 +330,20 @@ impl Config {
             opts,
             model,
             conversion,
+            full: {
+                let d = softlub::full::FullOptions::default();
+                softlub::full::FullOptions {
+                    n_grid: self.n_grid.unwrap_or(d.n_grid),
+                    half_width: self.half_width.unwrap_or(d.half_width),
+                    initial_pressure: match self.initial_pressure {
+                        Some(InitialPressureChoice::QuasiStatic) => {
+                            softlub::full::InitialPressure::QuasiStatic
+                        }
+                        _ => softlub::full::InitialPressure::Zero,
+                    },
+                    ..d
+                }
+            },
         })
     }
 }

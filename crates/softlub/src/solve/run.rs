@@ -33,6 +33,38 @@ pub struct Shape {
     pub reversal_t: Option<f64>,
 }
 
+impl Shape {
+    /// The shape seen through the samples of a trajectory only (for solvers
+    /// that do not track it step by step, e.g. the full model); the reversal
+    /// time is interpolated linearly between samples.
+    pub fn from_samples(samples: &[Sample]) -> Self {
+        let mut sh = Shape {
+            delta_min: f64::INFINITY,
+            delta_max: f64::NEG_INFINITY,
+            ..Shape::default()
+        };
+        let mut prev_sign = 0.0;
+        let x0 = samples.first().map(|s| s.state.x_g_dot).unwrap_or(0.0);
+        for (i, s) in samples.iter().enumerate() {
+            sh.delta_min = sh.delta_min.min(s.state.delta);
+            sh.delta_max = sh.delta_max.max(s.state.delta);
+            let sg = s.state.delta_dot.signum();
+            if s.state.delta_dot != 0.0 {
+                if prev_sign != 0.0 && sg != prev_sign {
+                    sh.delta_extrema += 1;
+                }
+                prev_sign = sg;
+            }
+            if sh.reversal_t.is_none() && i > 0 && x0 != 0.0 && s.state.x_g_dot * x0 < 0.0 {
+                let a = &samples[i - 1];
+                let (va, vb) = (a.state.x_g_dot, s.state.x_g_dot);
+                sh.reversal_t = Some(a.t + (s.t - a.t) * va / (va - vb));
+            }
+        }
+        sh
+    }
+}
+
 /// A trajectory together with its shape summary.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Run {

@@ -1,0 +1,123 @@
+//! `softlub compare`: the asymptotic model (tdirect), its order-reduced form
+//! and the full thin-film model side by side on the same case.
+
+use crate::cmd_run::{integrate, jnum};
+use crate::setup::{ModelChoice, ParamArgs, Setup};
+use anyhow::Result;
+use clap::Args;
+use serde_json::{json, Value};
+use softlub::solve::{Run, Sample};
+
+/// Arguments of `softlub compare`.
+#[derive(Debug, Clone, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Print JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The models compared, in order.
+pub const MODELS: [ModelChoice; 3] = [
+    ModelChoice::Asymptotic,
+    ModelChoice::OrderReduced,
+    ModelChoice::Full,
+];
+
+/// Run every model of [`MODELS`] on `setup`.
+pub fn run_all(setup: &Setup) -> Result<Vec<Run>> {
+    MODELS
+        .iter()
+        .map(|&m| integrate(&Setup { model: m, ..setup.clone() }))
+        .collect()
+}
+
+/// Largest |difference| of Delta and of X_G' between two runs over their
+/// common sample times (both sampled on the same grid, so samples align by index).
+pub fn max_differences(a: &[Sample], b: &[Sample]) -> (f64, f64, f64) {
+    let mut d = (0.0f64, 0.0f64, 0.0f64);
+    for (x, y) in a.iter().zip(b) {
+        if x.t != y.t {
+            break;
+        }
+        d.0 = d.0.max((x.state.delta - y.state.delta).abs());
+        d.1 = d.1.max((x.state.x_g_dot - y.state.x_g_dot).abs());
+        d.2 = x.t;
+    }
+    d
+}
+
+fn describe(r: &Run) -> Value {
+    let t = &r.trajectory;
+    let f = &t.stop.state;
+    json!({
+        "model": t.model.name(),
+        "stop": { "reason": t.stop.reason.name(), "t": jnum(t.stop.t), "detail": t.stop.reason },
+        "final": { "delta": jnum(f.delta), "x_g_dot": jnum(f.x_g_dot), "theta_dot": jnum(f.theta_dot) },
+        "warnings": t.warnings.iter().map(|w| w.code).collect::<Vec<_>>(),
+        "stats": t.stats,
+    })
+}
+
+/// Entry point of `softlub compare`.
+pub fn run(a: &CompareArgs) -> Result<()> {
+    let setup = a.params.setup()?;
+    let runs = run_all(&setup)?;
+    let full = runs.last().expect("three models");
+    let mut diffs = Vec::new();
+    for r in &runs[..runs.len() - 1] {
+        let (dd, dx, until) = max_differences(&r.trajectory.samples, &full.trajectory.samples);
+        diffs.push(json!({
+            "model": r.trajectory.model.name(),
+            "versus": "full",
+            "until_t": jnum(until),
+            "max_abs_delta_difference": jnum(dd),
+            "max_abs_x_g_dot_difference": jnum(dx),
+        }));
+    }
+    if a.json {
+        let v = json!({
+            "preset": setup.preset.map(|p| p.name()),
+            "params": setup.params,
+            "runs": runs.iter().map(describe).collect::<Vec<_>>(),
+            "differences": diffs,
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!(
+        "softlub compare{}: alpha = {:.4}, xi = {}, kappa = {}, epsilon = {}",
+        setup.preset.map(|p| format!(" --preset {}", p.name())).unwrap_or_default(),
+        setup.params.alpha(),
+        setup.params.xi(),
+        setup.params.kappa(),
+        setup.params.epsilon()
+    );
+    println!(
+        "  {:14} {:18} {:>12} {:>12} {:>12} {:>8}",
+        "model", "stop", "T_stop", "Delta", "X_G'", "steps"
+    );
+    for r in &runs {
+        let t = &r.trajectory;
+        println!(
+            "  {:14} {:18} {:12.6} {:12.6} {:12.6} {:8}",
+            t.model.name(),
+            t.stop.reason.name(),
+            t.stop.t,
+            t.stop.state.delta,
+            t.stop.state.x_g_dot,
+            t.stats.steps
+        );
+    }
+    for d in &diffs {
+        println!(
+            "  {} vs full up to T = {:.4}: max |dDelta| = {:.3e}, max |dX_G'| = {:.3e}",
+            d["model"].as_str().unwrap_or(""),
+            d["until_t"].as_f64().unwrap_or(0.0),
+            d["max_abs_delta_difference"].as_f64().unwrap_or(0.0),
+            d["max_abs_x_g_dot_difference"].as_f64().unwrap_or(0.0)
+        );
+    }
+    Ok(())
+}
