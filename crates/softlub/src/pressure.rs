@@ -51,7 +51,11 @@ mod tests {
     /// The closed-form maximum equals a brute-force scan.
     #[test]
     fn max_abs_p0_matches_scan() {
-        for (dd, xd, td, d) in [(-0.3, 2.0, 0.5, 0.7), (0.0, 1.0, 0.0, 1.0), (0.4, -3.0, 1.0, 2.0)] {
+        for (dd, xd, td, d) in [
+            (-0.3, 2.0, 0.5, 0.7),
+            (0.0, 1.0, 0.0, 1.0),
+            (0.4, -3.0, 1.0, 2.0),
+        ] {
             let st = State {
                 delta: d,
                 x_g: 0.3,
@@ -82,7 +86,8 @@ mod tests {
         let n = 20_000;
         let (mut i0, mut i1) = (0.0, 0.0);
         for k in 0..n {
-            let u = -std::f64::consts::FRAC_PI_2 + (k as f64 + 0.5) * std::f64::consts::PI / n as f64;
+            let u =
+                -std::f64::consts::FRAC_PI_2 + (k as f64 + 0.5) * std::f64::consts::PI / n as f64;
             let s = st.delta.sqrt() * u.tan();
             let ds = st.delta.sqrt() / u.cos().powi(2) * std::f64::consts::PI / n as f64;
             let p = p0(&st, s);

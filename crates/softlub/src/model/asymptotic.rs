@@ -121,17 +121,21 @@ mod tests {
         let y = [d, 1.0, 2.0, dd, xd, td];
         let [ddd, xdd, tdd] = m.accelerations(&y);
         let (k, xi, eps, al) = (0.1, 1.0, 0.1, std::f64::consts::FRAC_PI_4);
-        let r1 = ddd + xi * dd / d.powf(1.5)
+        let r1 = ddd
+            + xi * dd / d.powf(1.5)
             + k * xi / 4.0
-                * (21.0 * dd * dd / d.powf(4.5) - (td - xd).powi(2) / d.powf(3.5)
+                * (21.0 * dd * dd / d.powf(4.5)
+                    - (td - xd).powi(2) / d.powf(3.5)
                     - 7.5 * ddd / d.powf(3.5))
             + al.cos();
-        let r2 = xdd + 2.0 * eps * xi / 3.0 * xd / d.sqrt()
+        let r2 = xdd
+            + 2.0 * eps * xi / 3.0 * xd / d.sqrt()
             + k * eps * xi / 6.0
                 * (4.75 * dd * xd / d.powf(3.5) - dd * td / d.powf(3.5)
                     + 0.5 * (tdd - xdd) / d.powf(2.5))
             - (eps / 2.0).sqrt() * al.sin();
-        let r3 = tdd + 4.0 * eps * xi / 3.0 * td / d.sqrt()
+        let r3 = tdd
+            + 4.0 * eps * xi / 3.0 * td / d.sqrt()
             + k * eps * xi / 3.0
                 * (4.75 * dd * td / d.powf(3.5) - dd * xd / d.powf(3.5)
                     + 0.5 * (xdd - tdd) / d.powf(2.5));

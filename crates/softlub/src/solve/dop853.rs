@@ -11,6 +11,8 @@
 //! E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential
 //! Equations I*, 2nd ed., section II.10 (code DOP853).
 
+#![allow(clippy::needless_range_loop)] // index loops read like the formulas
+
 use super::dop853_tableau::{A, C, D, E3, E5};
 use crate::error::{Error, Result};
 
@@ -40,8 +42,22 @@ pub struct Counters {
     pub steps: usize,
     /// Rejected steps.
     pub rejected: usize,
-    /// Right-hand-side evaluations.
+    /// Right-hand-side evaluations (including those for Jacobians).
     pub rhs_evals: usize,
+    /// Jacobian evaluations (always 0 for the explicit DOP853).
+    pub jac_evals: usize,
+}
+
+impl std::ops::Add for Counters {
+    type Output = Counters;
+    fn add(self, o: Counters) -> Counters {
+        Counters {
+            steps: self.steps + o.steps,
+            rejected: self.rejected + o.rejected,
+            rhs_evals: self.rhs_evals + o.rhs_evals,
+            jac_evals: self.jac_evals + o.jac_evals,
+        }
+    }
 }
 
 /// The moving state of a DOP853 integration (the problem is the [`OdeRhs`]).
@@ -59,6 +75,10 @@ pub struct Dop853<const N: usize> {
     k: [[f64; N]; 16],
     dense: [[f64; N]; 7],
     dense_ready: bool,
+    /// State of the last stage (c = 1) of the last attempted step.
+    y_stage12: [f64; N],
+    /// Stiffness indicator `h |lambda|` of the last accepted step.
+    h_lambda: f64,
     /// Counters so far.
     pub counters: Counters,
 }
@@ -68,7 +88,13 @@ impl<const N: usize> Dop853<N> {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] when `y0` is outside the model's domain.
-    pub fn new(rhs: &mut impl OdeRhs<N>, t0: f64, y0: [f64; N], rtol: f64, atol: f64) -> Result<Self> {
+    pub fn new(
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        t0: f64,
+        y0: [f64; N],
+        rtol: f64,
+        atol: f64,
+    ) -> Result<Self> {
         let mut f = [0.0; N];
         if !rhs.eval(t0, &y0, &mut f) || f.iter().any(|v| !v.is_finite()) {
             return Err(Error::InvalidParameter {
@@ -90,6 +116,8 @@ impl<const N: usize> Dop853<N> {
             k: [[0.0; N]; 16],
             dense: [[0.0; N]; 7],
             dense_ready: false,
+            y_stage12: y0,
+            h_lambda: 0.0,
             counters: Counters {
                 rhs_evals: 1,
                 ..Counters::default()
@@ -129,7 +157,7 @@ impl<const N: usize> Dop853<N> {
     }
 
     /// Hairer's starting step (as in SciPy's `select_initial_step`).
-    fn initial_step(&mut self, rhs: &mut impl OdeRhs<N>) -> f64 {
+    fn initial_step(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized)) -> f64 {
         let (mut d0, mut d1) = (0.0, 0.0);
         for i in 0..N {
             let sc = self.atol + self.rtol * self.y[i].abs();
@@ -172,7 +200,11 @@ impl<const N: usize> Dop853<N> {
 
     /// Evaluate the 12 stages and the new solution for step `h`; `None` if a
     /// stage left the domain. Returns `(y_new, f_new)` and leaves stages in `k`.
-    fn try_step(&mut self, rhs: &mut impl OdeRhs<N>, h: f64) -> Option<([f64; N], [f64; N])> {
+    fn try_step(
+        &mut self,
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        h: f64,
+    ) -> Option<([f64; N], [f64; N])> {
         self.k[0] = self.f;
         for s in 1..12 {
             let mut ys = self.y;
@@ -190,6 +222,9 @@ impl<const N: usize> Dop853<N> {
                 return None;
             }
             self.k[s] = ks;
+            if s == 11 {
+                self.y_stage12 = ys;
+            }
         }
         let mut y_new = self.y;
         for (j, kj) in self.k.iter().enumerate().take(12) {
@@ -229,11 +264,40 @@ impl<const N: usize> Dop853<N> {
         }
     }
 
+    /// Hairer's stiffness indicator `h |lambda|`, estimated from the last two
+    /// stages at `c = 1` (stage 12 and the new solution):
+    /// `h ||f(y_new) - k_12|| / ||y_new - Y_12||` (DOP853, section IV.2 of
+    /// Hairer & Wanner II). The stability boundary of DOP853 is near 6.1.
+    fn stiffness_indicator(&self, h: f64, y_new: &[f64; N], f_new: &[f64; N]) -> f64 {
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..N {
+            num += (f_new[i] - self.k[11][i]).powi(2);
+            den += (y_new[i] - self.y_stage12[i]).powi(2);
+        }
+        if den > 0.0 {
+            h.abs() * (num / den).sqrt()
+        } else {
+            0.0
+        }
+    }
+
+    /// Stiffness indicator `h |lambda|` of the last accepted step (0 before
+    /// the first): values above about 6.1 mean the step size is limited by
+    /// stability, not accuracy.
+    pub fn h_lambda(&self) -> f64 {
+        self.h_lambda
+    }
+
     /// Take one accepted step, never beyond `t_bound` and never longer than `h_max`.
     ///
     /// # Errors
     /// [`Error::StepSizeTooSmall`] when the step falls below round-off.
-    pub fn step(&mut self, rhs: &mut impl OdeRhs<N>, t_bound: f64, h_max: f64) -> Result<()> {
+    pub fn step(
+        &mut self,
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        t_bound: f64,
+        h_max: f64,
+    ) -> Result<()> {
         let mut h = self.h.min(h_max);
         let mut rejected = false;
         loop {
@@ -263,6 +327,7 @@ impl<const N: usize> Dop853<N> {
                         if rejected {
                             factor = factor.min(1.0);
                         }
+                        self.h_lambda = self.stiffness_indicator(h_try, &y_new, &f_new);
                         self.t_old = self.t;
                         self.y_old = self.y;
                         self.f_old = self.f;
@@ -287,7 +352,7 @@ impl<const N: usize> Dop853<N> {
     /// Prepare the dense output of the last accepted step (three extra stages).
     /// Returns `false` if an extra stage left the domain; the interpolant then
     /// falls back to cubic Hermite interpolation.
-    pub fn prepare_dense(&mut self, rhs: &mut impl OdeRhs<N>) -> bool {
+    pub fn prepare_dense(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized)) -> bool {
         if self.dense_ready {
             return true;
         }
@@ -347,7 +412,8 @@ impl<const N: usize> Dop853<N> {
             let d = &self.dense;
             let v = d[0][i]
                 + x1 * (d[1][i]
-                    + x * (d[2][i] + x1 * (d[3][i] + x * (d[4][i] + x1 * (d[5][i] + x * d[6][i])))));
+                    + x * (d[2][i]
+                        + x1 * (d[3][i] + x * (d[4][i] + x1 * (d[5][i] + x * d[6][i])))));
             self.y_old[i] + x * v
         })
     }

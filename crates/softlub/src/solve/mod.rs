@@ -8,14 +8,17 @@
 pub mod options;
 pub mod outcome;
 
-pub use options::{Output, SolveOptions};
+pub use options::{Method, Output, SolveOptions};
 pub use outcome::{
     Block, Diagnostics, ModelKind, Sample, SingularKind, Stats, Stop, StopReason, Trajectory,
     Warning,
 };
 
+pub mod auto;
 pub mod dop853;
 mod dop853_tableau;
+pub mod radau5;
 mod run;
+pub mod stepper;
 
 pub use run::{run, Run, Shape, DEFLECTION_WARN};

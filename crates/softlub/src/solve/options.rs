@@ -13,6 +13,19 @@ pub enum Output {
     EndsOnly,
 }
 
+/// Which integrator a run uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// The explicit DOP853 throughout (efficient while the problem is not stiff).
+    Dop853,
+    /// The implicit RADAU5 throughout (for stiff problems).
+    Radau5,
+    /// DOP853, switching once to RADAU5 when Hairer's stiffness test fires
+    /// (`h |lambda| > 6.1` in 15 recent accepted steps). The default.
+    #[default]
+    Auto,
+}
+
 /// Options of a run. Every field has a documented default ([`SolveOptions::default`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolveOptions {
@@ -31,6 +44,8 @@ pub struct SolveOptions {
     pub singular_rtol: f64,
     /// Maximum number of accepted steps. Default 2 x 10^6.
     pub max_steps: usize,
+    /// Integrator. Default [`Method::Auto`].
+    pub method: Method,
 }
 
 impl Default for SolveOptions {
@@ -43,6 +58,7 @@ impl Default for SolveOptions {
             contact_floor: 0.0,
             singular_rtol: 1e-11,
             max_steps: 2_000_000,
+            method: Method::Auto,
         }
     }
 }
@@ -56,9 +72,13 @@ impl SolveOptions {
     /// `[0, t_end]` or not increasing.
     pub fn validate(&self) -> Result<()> {
         check("t_end", self.t_end, "(0, inf)", |t| t > 0.0)?;
-        check("rtol", self.rtol, "[1e-14, 1)", |r| (1e-14..1.0).contains(&r))?;
+        check("rtol", self.rtol, "[1e-14, 1)", |r| {
+            (1e-14..1.0).contains(&r)
+        })?;
         check("atol", self.atol, "(0, inf)", |a| a > 0.0)?;
-        check("contact_floor", self.contact_floor, "[0, inf)", |f| f >= 0.0)?;
+        check("contact_floor", self.contact_floor, "[0, inf)", |f| {
+            f >= 0.0
+        })?;
         check("singular_rtol", self.singular_rtol, "(0, 1e-3]", |s| {
             s > 0.0 && s <= 1e-3
         })?;

@@ -1,11 +1,9 @@
 //! The run driver: integrates a [`Model`] with [`Dop853`], samples the
 //! output, watches the terminal events and classifies the stop.
 
-use super::dop853::Dop853;
+use super::auto::AutoStepper;
 use super::options::{Output, SolveOptions};
-use super::outcome::{
-    Block, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning,
-};
+use super::outcome::{Block, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning};
 use crate::error::{Error, Result};
 use crate::model::{Model, SingularHeight};
 use crate::params::{InitialState, State};
@@ -59,7 +57,11 @@ pub struct Run {
 /// assert_eq!(r.trajectory.stop.reason.name(), "singularity");
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOptions) -> Result<Run> {
+pub fn run<M: Model + ?Sized>(
+    model: &M,
+    initial: InitialState,
+    opts: &SolveOptions,
+) -> Result<Run> {
     opts.validate()?;
     let p = *model.params();
     let y0 = initial.state().to_array();
@@ -103,30 +105,31 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
         next += 1;
     }
 
-    let finish = |samples: Vec<Sample>, stop: Stop, rec: Recorder, counters: super::dop853::Counters| {
-        let mut samples = samples;
-        if samples.last().is_none_or(|s| s.t < stop.t) {
-            let y = stop.state.to_array();
-            samples.push(sample(stop.t, &y));
-        }
-        Ok(Run {
-            trajectory: Trajectory {
-                model: model.kind(),
-                params: p,
-                initial,
-                samples,
-                stop,
-                warnings: rec.warnings,
-                stats: Stats {
-                    steps: counters.steps,
-                    rejected: counters.rejected,
-                    rhs_evals: counters.rhs_evals,
-                    jac_evals: 0,
+    let finish =
+        |samples: Vec<Sample>, stop: Stop, rec: Recorder, counters: super::dop853::Counters| {
+            let mut samples = samples;
+            if samples.last().is_none_or(|s| s.t < stop.t) {
+                let y = stop.state.to_array();
+                samples.push(sample(stop.t, &y));
+            }
+            Ok(Run {
+                trajectory: Trajectory {
+                    model: model.kind(),
+                    params: p,
+                    initial,
+                    samples,
+                    stop,
+                    warnings: rec.warnings,
+                    stats: Stats {
+                        steps: counters.steps,
+                        rejected: counters.rejected,
+                        rhs_evals: counters.rhs_evals,
+                        jac_evals: counters.jac_evals,
+                    },
                 },
-            },
-            shape: rec.shape,
-        })
-    };
+                shape: rec.shape,
+            })
+        };
 
     // Singular from the start?
     for (s, side) in &sides {
@@ -144,12 +147,12 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
         model.derivative(y, dy);
         true
     };
-    let mut ode = Dop853::new(&mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
+    let mut ode = AutoStepper::new(opts.method, &mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
     rec.observe(0.0, &y0);
     let contact_tol = (floor * opts.singular_rtol).max(1e-12);
 
     loop {
-        if ode.counters.steps >= opts.max_steps {
+        if ode.counters().steps >= opts.max_steps {
             return Err(Error::TooManySteps {
                 t: ode.t(),
                 max_steps: opts.max_steps,
@@ -164,7 +167,7 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
                 .iter()
                 .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < 1e-6)
             {
-                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
+                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters());
             }
             if y[0] - floor < 1e-6 * floor.max(1e-3) {
                 let stop = Stop {
@@ -172,7 +175,7 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
                     reason: StopReason::Contact { floor },
                     state: State::from_array(&y),
                 };
-                return finish(samples, stop, rec, ode.counters);
+                return finish(samples, stop, rec, ode.counters());
             }
             return Err(e);
         }
@@ -183,19 +186,22 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
             ode.prepare_dense(&mut rhs);
             let tc = bisect(ode.t_old(), t, |s| ode.interpolate(s)[0] - lub);
             let yc = ode.interpolate(tc);
-            emit(&mut samples, &times, &mut next, tc, |s| sample(s, &ode.interpolate(s)));
+            emit(&mut samples, &times, &mut next, tc, |s| {
+                sample(s, &ode.interpolate(s))
+            });
             let stop = Stop {
                 t: tc,
                 reason: StopReason::LubricationLost { threshold: lub },
                 state: State::from_array(&yc),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
-        let needs_dense = (next < times.len() && times[next] <= t)
-            || rec.reversal_pending(&y);
+        let needs_dense = (next < times.len() && times[next] <= t) || rec.reversal_pending(&y);
         if needs_dense {
             ode.prepare_dense(&mut rhs);
-            emit(&mut samples, &times, &mut next, t, |s| sample(s, &ode.interpolate(s)));
+            emit(&mut samples, &times, &mut next, t, |s| {
+                sample(s, &ode.interpolate(s))
+            });
             if rec.reversal_pending(&y) {
                 let tr = bisect(ode.t_old(), t, |s| ode.interpolate(s)[4] * rec.x_dot_sign);
                 rec.shape.reversal_t = Some(tr);
@@ -207,7 +213,7 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
             .iter()
             .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < opts.singular_rtol)
         {
-            return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
+            return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters());
         }
         if y[0] - floor < contact_tol {
             let stop = Stop {
@@ -215,7 +221,7 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
                 reason: StopReason::Contact { floor },
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
         if t >= opts.t_end {
             let stop = Stop {
@@ -223,7 +229,7 @@ pub fn run<M: Model + ?Sized>(model: &M, initial: InitialState, opts: &SolveOpti
                 reason: StopReason::EndTime,
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
     }
 }

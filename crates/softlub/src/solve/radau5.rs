@@ -1,0 +1,816 @@
+//! RADAU5: the implicit Runge–Kutta method Radau IIA of order 5 (3 stages)
+//! for stiff problems, after Hairer & Wanner's code RADAU5, specialised to a
+//! fixed-size state `[f64; N]` (no allocation per step).
+//!
+//! - Simplified Newton iteration on the stage increments `Z = (z1, z2, z3)`,
+//!   decoupled by the eigen-decomposition of the Radau IIA matrix into one real
+//!   `N x N` system `(gamma/h I - J)` and one complex one
+//!   (`((alpha + i beta)/h I - J)`), both factored by a small partial-pivoting
+//!   LU ([`Lu`]).
+//! - Jacobian `J` by forward differences of the right-hand side, reused over
+//!   steps while the Newton iteration contracts fast (`theta <= 0.001`), as
+//!   RADAU5 does.
+//! - Error estimate of the embedded order-3 formula filtered by
+//!   `(I - h gamma0 J)^-1` (a second filter with a fresh evaluation after a
+//!   rejection), Gustafsson's predictive step-size controller.
+//! - Continuous output: the collocation polynomial through the stage values
+//!   (order 3 uniformly, order 5 at the step ends).
+//!
+//! As in RADAU5, the user tolerance is transformed to the one the order-3
+//! estimator controls: `rtol' = 0.1 rtol^(2/3)`, `atol' = rtol' atol / rtol`.
+//!
+//! Same domain semantics as [`super::dop853::Dop853`]: the right-hand side may
+//! refuse a state (a Newton iterate of a stage, the new solution or a
+//! perturbed Jacobian state); the step is then rejected and shortened by
+//! `0.25`. A diverging Newton iteration halves the step. No NaN is ever
+//! accepted: non-finite derivatives count as a refusal.
+//!
+//! ## Reference
+//! E. Hairer, G. Wanner, *Solving Ordinary Differential Equations II*, 2nd
+//! ed., section IV.8 (implementation of implicit Runge–Kutta methods; the code
+//! RADAU5, its constants `T`, `T^-1`, the error estimate (8.19)–(8.20) and the
+//! step-size strategy (8.25)).
+
+#![allow(clippy::needless_range_loop)] // index loops read like the formulas
+
+use super::dop853::{Counters, OdeRhs};
+use crate::error::{Error, Result};
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+// ---------------------------------------------------------------------------
+// Constants of Radau IIA order 5 (RADAU5, subroutine RADCOR).
+
+/// Nodes `c1 = (4 - sqrt 6)/10`, `c2 = (4 + sqrt 6)/10`, `c3 = 1`.
+const C1: f64 = 0.155_051_025_721_682_22;
+const C2: f64 = 0.644_948_974_278_317_8;
+const C1M1: f64 = C1 - 1.0;
+const C2M1: f64 = C2 - 1.0;
+const C1MC2: f64 = C1 - C2;
+/// Error-estimate weights `dd = -(13 + 7 sqrt 6)/3, (-13 + 7 sqrt 6)/3, -1/3`.
+const DD1: f64 = -10.048_809_399_827_414;
+const DD2: f64 = 1.382_142_733_160_748;
+const DD3: f64 = -1.0 / 3.0;
+/// Real eigenvalue `gamma = 1/gamma0` of the inverse Radau matrix `A^-1`.
+const U1: f64 = 3.637_834_252_744_496;
+/// Complex pair `alpha +- i beta` of `A^-1`.
+const ALPH: f64 = 2.681_082_873_627_752_3;
+const BETA: f64 = 3.050_430_199_247_410_5;
+/// `T` (eigenvectors of `A^-1`, RADAU5 normalisation; `T32 = 1`, `T33 = 0`).
+const T11: f64 = 0.09123239487089295;
+const T12: f64 = -0.1412552950209542;
+const T13: f64 = -0.030029194105147424;
+const T21: f64 = 0.241717932707107;
+const T22: f64 = 0.20412935229379994;
+const T23: f64 = 0.3829421127572619;
+const T31: f64 = 0.966048182615093;
+/// `T^-1`.
+const TI11: f64 = 4.325579890063155;
+const TI12: f64 = 0.33919925181580984;
+const TI13: f64 = 0.5417705399358749;
+const TI21: f64 = -4.178718591551905;
+const TI22: f64 = -0.32768282076106237;
+const TI23: f64 = 0.47662355450055044;
+const TI31: f64 = -0.5028726349457868;
+const TI32: f64 = 2.571926949855605;
+const TI33: f64 = -0.5960392048282249;
+
+/// Maximum Newton iterations per step (RADAU5 default `NIT = 7`).
+const NIT: usize = 7;
+/// Recompute the Jacobian after a step whose Newton contraction exceeded this.
+const THET: f64 = 0.001;
+const SAFE: f64 = 0.9;
+/// Step-size ratio bounds: `h_new / h` in `[1/FACL, 1/FACR]`.
+const FACL: f64 = 5.0;
+const FACR: f64 = 0.125;
+/// Keep `h` (and the LU factors) when `h_new / h` lies in `[QUOT1, QUOT2]`.
+const QUOT1: f64 = 1.0;
+const QUOT2: f64 = 1.2;
+/// Step shrink factor when a state is refused by the right-hand side.
+const DOMAIN_FACTOR: f64 = 0.25;
+/// Step shrink factor on Newton divergence or a singular iteration matrix.
+const DIVERGENCE_FACTOR: f64 = 0.5;
+const UROUND: f64 = f64::EPSILON;
+
+// ---------------------------------------------------------------------------
+// Small dense LU with partial pivoting, real and complex.
+
+/// A field the LU works in (`f64` or [`Cx`]).
+trait Scalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    const ZERO: Self;
+    /// A magnitude for pivoting (`|x|`, or `|re| + |im|` for complex).
+    fn magnitude(self) -> f64;
+}
+
+impl Scalar for f64 {
+    const ZERO: Self = 0.0;
+    fn magnitude(self) -> f64 {
+        self.abs()
+    }
+}
+
+/// A complex number (only what the LU needs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Cx {
+    re: f64,
+    im: f64,
+}
+
+impl Add for Cx {
+    type Output = Cx;
+    fn add(self, o: Cx) -> Cx {
+        Cx {
+            re: self.re + o.re,
+            im: self.im + o.im,
+        }
+    }
+}
+impl Sub for Cx {
+    type Output = Cx;
+    fn sub(self, o: Cx) -> Cx {
+        Cx {
+            re: self.re - o.re,
+            im: self.im - o.im,
+        }
+    }
+}
+impl Mul for Cx {
+    type Output = Cx;
+    fn mul(self, o: Cx) -> Cx {
+        Cx {
+            re: self.re * o.re - self.im * o.im,
+            im: self.re * o.im + self.im * o.re,
+        }
+    }
+}
+impl Div for Cx {
+    type Output = Cx;
+    /// Smith's algorithm (no overflow for large operands).
+    fn div(self, o: Cx) -> Cx {
+        if o.re.abs() >= o.im.abs() {
+            let r = o.im / o.re;
+            let d = o.re + o.im * r;
+            Cx {
+                re: (self.re + self.im * r) / d,
+                im: (self.im - self.re * r) / d,
+            }
+        } else {
+            let r = o.re / o.im;
+            let d = o.re * r + o.im;
+            Cx {
+                re: (self.re * r + self.im) / d,
+                im: (self.im * r - self.re) / d,
+            }
+        }
+    }
+}
+impl Neg for Cx {
+    type Output = Cx;
+    fn neg(self) -> Cx {
+        Cx {
+            re: -self.re,
+            im: -self.im,
+        }
+    }
+}
+impl Scalar for Cx {
+    const ZERO: Self = Cx { re: 0.0, im: 0.0 };
+    fn magnitude(self) -> f64 {
+        self.re.abs() + self.im.abs()
+    }
+}
+
+/// LU factors `P A = L U` of an `N x N` matrix (unit lower `L` and `U` stored
+/// in place), with the row permutation.
+#[derive(Debug, Clone, Copy)]
+struct Lu<T, const N: usize> {
+    a: [[T; N]; N],
+    piv: [usize; N],
+}
+
+impl<T: Scalar, const N: usize> Lu<T, N> {
+    /// Factor `a`; `None` if it is singular to working precision (a zero or
+    /// non-finite pivot).
+    fn factor(mut a: [[T; N]; N]) -> Option<Self> {
+        let mut piv = [0; N];
+        for k in 0..N {
+            let mut p = k;
+            let mut best = a[k][k].magnitude();
+            for (i, row) in a.iter().enumerate().skip(k + 1) {
+                let m = row[k].magnitude();
+                if m > best {
+                    best = m;
+                    p = i;
+                }
+            }
+            if best == 0.0 || !best.is_finite() {
+                return None;
+            }
+            piv[k] = p;
+            a.swap(k, p);
+            let pivot = a[k][k];
+            for i in k + 1..N {
+                let l = a[i][k] / pivot;
+                a[i][k] = l;
+                if l.magnitude() != 0.0 {
+                    for j in k + 1..N {
+                        let u = a[k][j];
+                        a[i][j] = a[i][j] - l * u;
+                    }
+                }
+            }
+        }
+        Some(Self { a, piv })
+    }
+
+    /// Solve `A x = b` in place.
+    fn solve(&self, b: &mut [T; N]) {
+        for k in 0..N {
+            b.swap(k, self.piv[k]);
+        }
+        for i in 0..N {
+            let mut s = b[i];
+            for j in 0..i {
+                s = s - self.a[i][j] * b[j];
+            }
+            b[i] = s;
+        }
+        for i in (0..N).rev() {
+            let mut s = b[i];
+            for j in i + 1..N {
+                s = s - self.a[i][j] * b[j];
+            }
+            b[i] = s / self.a[i][i];
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+
+/// Outcome of the simplified Newton iteration of one step.
+enum Newton<const N: usize> {
+    /// Converged: the stage increments `z_i = Y_i - y` and the iterations used.
+    Converged([[f64; N]; 3], usize),
+    /// A stage iterate was refused by the right-hand side.
+    Refused,
+    /// Diverging (contraction `theta >= 0.99`) or too many iterations.
+    Diverged,
+    /// Converging too slowly: retry with `h * factor`.
+    TooSlow(f64),
+}
+
+/// The moving state of a RADAU5 integration (the problem is the [`OdeRhs`]).
+#[derive(Debug, Clone)]
+pub struct Radau5<const N: usize> {
+    /// Internal (transformed) tolerances.
+    rtol: f64,
+    atol: f64,
+    /// Newton stopping tolerance (RADAU5's `FNEWT`).
+    fnewt: f64,
+    t: f64,
+    y: [f64; N],
+    f: [f64; N],
+    /// Proposed next step.
+    h: f64,
+    t_old: f64,
+    y_old: [f64; N],
+    /// Length of the last accepted step.
+    h_old: f64,
+    /// Collocation polynomial of the last accepted step (RADAU5's `CONT`).
+    cont: [[f64; N]; 3],
+    jac: [[f64; N]; N],
+    /// The Jacobian was evaluated at the current `(t, y)`.
+    jac_current: bool,
+    /// A new Jacobian is wanted before the next attempt.
+    need_jac: bool,
+    lu_real: Option<Lu<f64, N>>,
+    lu_cplx: Option<Lu<Cx, N>>,
+    /// Step size the LU factors were built for (`None`: invalid).
+    lu_h: Option<f64>,
+    /// Newton contraction of the last iteration.
+    theta: f64,
+    faccon: f64,
+    first: bool,
+    /// Gustafsson controller memory: last accepted step and its error.
+    h_acc: f64,
+    err_acc: f64,
+    /// Counters so far (`jac_evals` counts Jacobian evaluations).
+    pub counters: Counters,
+}
+
+impl<const N: usize> Radau5<N> {
+    /// Start at `(t0, y0)` with tolerances `rtol`, `atol` (as for DOP853; they
+    /// are transformed internally as in RADAU5).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when `y0` is outside the model's domain or a
+    /// tolerance is not positive.
+    pub fn new(
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        t0: f64,
+        y0: [f64; N],
+        rtol: f64,
+        atol: f64,
+    ) -> Result<Self> {
+        if rtol.is_nan() || rtol <= 0.0 || rtol.is_infinite() {
+            return Err(Error::InvalidParameter {
+                field: "rtol",
+                value: rtol,
+                allowed: "(0, inf)",
+            });
+        }
+        if atol.is_nan() || atol <= 0.0 || atol.is_infinite() {
+            return Err(Error::InvalidParameter {
+                field: "atol",
+                value: atol,
+                allowed: "(0, inf)",
+            });
+        }
+        let mut f = [0.0; N];
+        if !rhs.eval(t0, &y0, &mut f) || f.iter().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidParameter {
+                field: "initial state",
+                value: y0[0],
+                allowed: "inside the model's domain (finite forces, det M != 0)",
+            });
+        }
+        let rtol_i = 0.1 * rtol.powf(2.0 / 3.0);
+        let atol_i = rtol_i * atol / rtol;
+        let fnewt = (10.0 * UROUND / rtol_i).max(0.03f64.min(rtol_i.sqrt()));
+        let mut s = Self {
+            rtol: rtol_i,
+            atol: atol_i,
+            fnewt,
+            t: t0,
+            y: y0,
+            f,
+            h: 0.0,
+            t_old: t0,
+            y_old: y0,
+            h_old: 0.0,
+            cont: [[0.0; N]; 3],
+            jac: [[0.0; N]; N],
+            jac_current: false,
+            need_jac: true,
+            lu_real: None,
+            lu_cplx: None,
+            lu_h: None,
+            theta: THET,
+            faccon: 1.0,
+            first: true,
+            h_acc: 0.0,
+            err_acc: 1e-2,
+            counters: Counters {
+                rhs_evals: 1,
+                ..Counters::default()
+            },
+        };
+        s.h = s.initial_step(rhs);
+        Ok(s)
+    }
+
+    /// Replace the proposed first step (e.g. by the step an explicit method
+    /// was taking when the problem turned stiff). Ignored unless positive.
+    pub fn with_initial_step(mut self, h: f64) -> Self {
+        if h > 0.0 && h.is_finite() {
+            self.h = h;
+        }
+        self
+    }
+
+    /// Current time.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+    /// Current state.
+    pub fn y(&self) -> &[f64; N] {
+        &self.y
+    }
+    /// Derivative at the current state.
+    pub fn f(&self) -> &[f64; N] {
+        &self.f
+    }
+    /// Start of the last accepted step.
+    pub fn t_old(&self) -> f64 {
+        self.t_old
+    }
+    /// State at the start of the last accepted step.
+    pub fn y_old(&self) -> &[f64; N] {
+        &self.y_old
+    }
+    /// Step size proposed for the next step.
+    pub fn h(&self) -> f64 {
+        self.h
+    }
+
+    fn scal(&self) -> [f64; N] {
+        std::array::from_fn(|i| self.atol + self.rtol * self.y[i].abs())
+    }
+
+    /// Hairer's starting step for an error estimator of order 3.
+    fn initial_step(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized)) -> f64 {
+        let sc = self.scal();
+        let (mut d0, mut d1) = (0.0, 0.0);
+        for i in 0..N {
+            d0 += (self.y[i] / sc[i]).powi(2);
+            d1 += (self.f[i] / sc[i]).powi(2);
+        }
+        let (d0, d1) = ((d0 / N as f64).sqrt(), (d1 / N as f64).sqrt());
+        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        };
+        loop {
+            let y1: [f64; N] = std::array::from_fn(|i| self.y[i] + h0 * self.f[i]);
+            let mut f1 = [0.0; N];
+            self.counters.rhs_evals += 1;
+            if rhs.eval(self.t + h0, &y1, &mut f1) && f1.iter().all(|v| v.is_finite()) {
+                let mut d2 = 0.0;
+                for i in 0..N {
+                    d2 += ((f1[i] - self.f[i]) / sc[i]).powi(2);
+                }
+                let d2 = (d2 / N as f64).sqrt() / h0;
+                let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
+                    (h0 * 1e-3).max(1e-6)
+                } else {
+                    (0.01 / d1.max(d2)).powf(1.0 / 4.0)
+                };
+                return (100.0 * h0).min(h1);
+            }
+            h0 *= DOMAIN_FACTOR;
+            if h0 < 1e-300 {
+                return 1e-12;
+            }
+        }
+    }
+
+    /// Forward-difference Jacobian at `(t, y)`; a perturbation refused by the
+    /// right-hand side is tried in the opposite direction, then smaller.
+    fn compute_jac(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized)) {
+        self.counters.jac_evals += 1;
+        let mut yp = self.y;
+        let mut fp = [0.0; N];
+        for j in 0..N {
+            let ysafe = self.y[j];
+            let mut delt = (UROUND * 1e-5f64.max(ysafe.abs())).sqrt();
+            let mut ok = false;
+            for attempt in 0..8 {
+                let d = if attempt % 2 == 0 { delt } else { -delt };
+                yp[j] = ysafe + d;
+                self.counters.rhs_evals += 1;
+                if rhs.eval(self.t, &yp, &mut fp) && fp.iter().all(|v| v.is_finite()) {
+                    let dj = yp[j] - ysafe;
+                    for i in 0..N {
+                        self.jac[i][j] = (fp[i] - self.f[i]) / dj;
+                    }
+                    ok = true;
+                    break;
+                }
+                if attempt % 2 == 1 {
+                    delt *= 1e-2;
+                }
+            }
+            if !ok {
+                // No admissible perturbation: leave this column out (the
+                // simplified Newton iteration still converges, more slowly).
+                for row in self.jac.iter_mut() {
+                    row[j] = 0.0;
+                }
+            }
+            yp[j] = ysafe;
+        }
+        self.jac_current = true;
+        self.need_jac = false;
+        self.lu_h = None;
+    }
+
+    /// Factor `E1 = gamma/h I - J` and `E2 = (alpha + i beta)/h I - J`.
+    fn decompose(&mut self, h: f64) -> bool {
+        let fac1 = U1 / h;
+        let (alphn, betan) = (ALPH / h, BETA / h);
+        let mut e1 = [[0.0; N]; N];
+        let mut e2 = [[Cx::ZERO; N]; N];
+        for i in 0..N {
+            for j in 0..N {
+                e1[i][j] = -self.jac[i][j];
+                e2[i][j] = Cx {
+                    re: -self.jac[i][j],
+                    im: 0.0,
+                };
+            }
+            e1[i][i] += fac1;
+            e2[i][i].re += alphn;
+            e2[i][i].im += betan;
+        }
+        self.lu_real = Lu::factor(e1);
+        self.lu_cplx = Lu::factor(e2);
+        if self.lu_real.is_some() && self.lu_cplx.is_some() {
+            self.lu_h = Some(h);
+            true
+        } else {
+            self.lu_h = None;
+            false
+        }
+    }
+
+    /// Simplified Newton iteration for the stage increments of a step `h`.
+    fn newton(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized), h: f64) -> Newton<N> {
+        let (Some(lu1), Some(lu2)) = (self.lu_real, self.lu_cplx) else {
+            return Newton::Diverged;
+        };
+        let fac1 = U1 / h;
+        let (alphn, betan) = (ALPH / h, BETA / h);
+        let scal = self.scal();
+        // z: stage increments Y_i - y; w = T^-1 z (RADAU5's F1..F3).
+        let mut z = [[0.0; N]; 3];
+        let mut w = [[0.0; N]; 3];
+        if !self.first {
+            // Extrapolate the collocation polynomial of the last step.
+            let c3q = h / self.h_old;
+            let (c1q, c2q) = (C1 * c3q, C2 * c3q);
+            for i in 0..N {
+                let (ak1, ak2, ak3) = (self.cont[0][i], self.cont[1][i], self.cont[2][i]);
+                let p = |c: f64| c * (ak1 + (c - C2M1) * (ak2 + (c - C1M1) * ak3));
+                let (z1, z2, z3) = (p(c1q), p(c2q), p(c3q));
+                z[0][i] = z1;
+                z[1][i] = z2;
+                z[2][i] = z3;
+                w[0][i] = TI11 * z1 + TI12 * z2 + TI13 * z3;
+                w[1][i] = TI21 * z1 + TI22 * z2 + TI23 * z3;
+                w[2][i] = TI31 * z1 + TI32 * z2 + TI33 * z3;
+            }
+        }
+        self.faccon = self.faccon.max(UROUND).powf(0.8);
+        self.theta = THET;
+        let (mut dynold, mut thqold) = (0.0, 0.0);
+        let cs = [C1, C2, 1.0];
+        for newt in 1..=NIT {
+            let mut fz = [[0.0; N]; 3];
+            for s in 0..3 {
+                let ys: [f64; N] = std::array::from_fn(|i| self.y[i] + z[s][i]);
+                self.counters.rhs_evals += 1;
+                if !rhs.eval(self.t + cs[s] * h, &ys, &mut fz[s])
+                    || fz[s].iter().any(|v| !v.is_finite())
+                {
+                    return Newton::Refused;
+                }
+            }
+            // Transformed residuals and the two linear systems.
+            let mut r1 = [0.0; N];
+            let mut r2 = [Cx::ZERO; N];
+            for i in 0..N {
+                let (a1, a2, a3) = (fz[0][i], fz[1][i], fz[2][i]);
+                let b1 = TI11 * a1 + TI12 * a2 + TI13 * a3;
+                let b2 = TI21 * a1 + TI22 * a2 + TI23 * a3;
+                let b3 = TI31 * a1 + TI32 * a2 + TI33 * a3;
+                r1[i] = b1 - w[0][i] * fac1;
+                r2[i] = Cx {
+                    re: b2 - w[1][i] * alphn + w[2][i] * betan,
+                    im: b3 - w[2][i] * alphn - w[1][i] * betan,
+                };
+            }
+            lu1.solve(&mut r1);
+            lu2.solve(&mut r2);
+            let mut dyno = 0.0;
+            for i in 0..N {
+                dyno += (r1[i] / scal[i]).powi(2)
+                    + (r2[i].re / scal[i]).powi(2)
+                    + (r2[i].im / scal[i]).powi(2);
+            }
+            let dyno = (dyno / (3 * N) as f64).sqrt();
+            if !dyno.is_finite() {
+                return Newton::Diverged;
+            }
+            if newt > 1 && newt < NIT {
+                let thq = dyno / dynold;
+                self.theta = if newt == 2 {
+                    thq
+                } else {
+                    (thq * thqold).sqrt()
+                };
+                thqold = thq;
+                if self.theta < 0.99 {
+                    self.faccon = self.theta / (1.0 - self.theta);
+                    let dyth =
+                        self.faccon * dyno * self.theta.powi((NIT - 1 - newt) as i32) / self.fnewt;
+                    if dyth >= 1.0 {
+                        let qnewt = dyth.clamp(1e-4, 20.0);
+                        let hhfac = 0.8 * qnewt.powf(-1.0 / (4.0 + (NIT - 1 - newt) as f64));
+                        return Newton::TooSlow(hhfac);
+                    }
+                } else {
+                    return Newton::Diverged;
+                }
+            }
+            dynold = dyno.max(UROUND);
+            for i in 0..N {
+                let f1 = w[0][i] + r1[i];
+                let f2 = w[1][i] + r2[i].re;
+                let f3 = w[2][i] + r2[i].im;
+                w[0][i] = f1;
+                w[1][i] = f2;
+                w[2][i] = f3;
+                z[0][i] = T11 * f1 + T12 * f2 + T13 * f3;
+                z[1][i] = T21 * f1 + T22 * f2 + T23 * f3;
+                z[2][i] = T31 * f1 + f2;
+            }
+            if self.faccon * dyno <= self.fnewt {
+                return Newton::Converged(z, newt);
+            }
+        }
+        Newton::Diverged
+    }
+
+    /// Scaled RMS norm.
+    fn norm(v: &[f64; N], scal: &[f64; N]) -> f64 {
+        let s: f64 = (0..N).map(|i| (v[i] / scal[i]).powi(2)).sum();
+        (s / N as f64).sqrt()
+    }
+
+    /// Error estimate (8.19)-(8.20): `(I - h gamma0 J)^-1` applied to the
+    /// difference with the embedded order-3 solution; after a rejection a
+    /// second filter with a fresh evaluation (8.20') tames stiff components.
+    fn error_estimate(
+        &mut self,
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        h: f64,
+        z: &[[f64; N]; 3],
+        reject: bool,
+    ) -> f64 {
+        let Some(lu1) = self.lu_real else {
+            return f64::INFINITY;
+        };
+        let scal = self.scal();
+        let (hee1, hee2, hee3) = (DD1 / h, DD2 / h, DD3 / h);
+        let f2: [f64; N] =
+            std::array::from_fn(|i| hee1 * z[0][i] + hee2 * z[1][i] + hee3 * z[2][i]);
+        let mut e: [f64; N] = std::array::from_fn(|i| f2[i] + self.f[i]);
+        lu1.solve(&mut e);
+        let mut err = Self::norm(&e, &scal).max(1e-10);
+        if err >= 1.0 && (self.first || reject) {
+            let ye: [f64; N] = std::array::from_fn(|i| self.y[i] + e[i]);
+            let mut fe = [0.0; N];
+            self.counters.rhs_evals += 1;
+            if rhs.eval(self.t, &ye, &mut fe) && fe.iter().all(|v| v.is_finite()) {
+                let mut e2: [f64; N] = std::array::from_fn(|i| fe[i] + f2[i]);
+                lu1.solve(&mut e2);
+                err = Self::norm(&e2, &scal).max(1e-10);
+            }
+        }
+        if err.is_finite() {
+            err
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Take one accepted step, never beyond `t_bound` and never longer than `h_max`.
+    ///
+    /// # Errors
+    /// [`Error::StepSizeTooSmall`] when the step falls below round-off.
+    pub fn step(
+        &mut self,
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        t_bound: f64,
+        h_max: f64,
+    ) -> Result<()> {
+        let mut h = self.h.min(h_max);
+        let mut reject = false;
+        loop {
+            let min_step = 10.0 * (self.t.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
+            if h.is_nan() || h < min_step {
+                return Err(Error::StepSizeTooSmall { t: self.t, h });
+            }
+            let t_new = if self.t + h >= t_bound {
+                t_bound
+            } else {
+                self.t + h
+            };
+            let h_try = t_new - self.t;
+            if self.need_jac && !self.jac_current {
+                self.compute_jac(rhs);
+            }
+            if self.lu_h != Some(h_try) && !self.decompose(h_try) {
+                // Singular iteration matrix: shorten the step.
+                h = h_try * DIVERGENCE_FACTOR;
+                self.note_rejection(&mut reject);
+                continue;
+            }
+            let (z, newt) = match self.newton(rhs, h_try) {
+                Newton::Converged(z, newt) => (z, newt),
+                Newton::Refused => {
+                    h = h_try * DOMAIN_FACTOR;
+                    self.note_rejection(&mut reject);
+                    continue;
+                }
+                Newton::Diverged => {
+                    h = h_try * DIVERGENCE_FACTOR;
+                    self.note_rejection(&mut reject);
+                    continue;
+                }
+                Newton::TooSlow(fac) => {
+                    h = h_try * fac;
+                    self.note_rejection(&mut reject);
+                    continue;
+                }
+            };
+            let err = self.error_estimate(rhs, h_try, &z, reject);
+            // Step-size proposal (8.25), with the Newton iteration count.
+            let nit = NIT as f64;
+            let fac = SAFE.min(SAFE * (1.0 + 2.0 * nit) / (newt as f64 + 2.0 * nit));
+            let mut quot = FACR.max(FACL.min(err.powf(0.25) / fac));
+            let mut h_new = h_try / quot;
+            if err < 1.0 {
+                let y_new: [f64; N] = std::array::from_fn(|i| self.y[i] + z[2][i]);
+                let mut f_new = [0.0; N];
+                self.counters.rhs_evals += 1;
+                if !rhs.eval(t_new, &y_new, &mut f_new) || f_new.iter().any(|v| !v.is_finite()) {
+                    h = h_try * DOMAIN_FACTOR;
+                    self.note_rejection(&mut reject);
+                    continue;
+                }
+                // Gustafsson's predictive controller.
+                if !self.first {
+                    let facgus =
+                        (self.h_acc / h_try) * (err * err / self.err_acc).powf(0.25) / SAFE;
+                    let facgus = FACR.max(FACL.min(facgus));
+                    quot = quot.max(facgus);
+                    h_new = h_try / quot;
+                }
+                self.h_acc = h_try;
+                self.err_acc = err.max(1e-2);
+                // Collocation polynomial of this step.
+                for i in 0..N {
+                    let (z1, z2, z3) = (z[0][i], z[1][i], z[2][i]);
+                    self.cont[0][i] = (z2 - z3) / C2M1;
+                    let ak = (z1 - z2) / C1MC2;
+                    let acont3 = (ak - z1 / C1) / C2;
+                    self.cont[1][i] = (ak - self.cont[0][i]) / C1M1;
+                    self.cont[2][i] = self.cont[1][i] - acont3;
+                }
+                self.t_old = self.t;
+                self.y_old = self.y;
+                self.h_old = h_try;
+                self.t = t_new;
+                self.y = y_new;
+                self.f = f_new;
+                self.first = false;
+                self.counters.steps += 1;
+                self.jac_current = false;
+                self.need_jac = self.theta > THET;
+                if reject {
+                    h_new = h_new.min(h_try);
+                }
+                let qt = h_new / h_try;
+                if !self.need_jac && (QUOT1..=QUOT2).contains(&qt) {
+                    // Keep h and reuse the LU factors.
+                    h_new = h_try;
+                }
+                // Keep the proposal based on the nominal step, not the one
+                // clipped at t_bound.
+                self.h = if t_new == t_bound && h_try < h {
+                    h_new.max(h)
+                } else {
+                    h_new
+                };
+                return Ok(());
+            }
+            h = if self.first { h_try * 0.1 } else { h_new };
+            self.note_rejection(&mut reject);
+        }
+    }
+
+    fn note_rejection(&mut self, reject: &mut bool) {
+        self.counters.rejected += 1;
+        *reject = true;
+        if !self.jac_current {
+            self.need_jac = true;
+        }
+    }
+
+    /// Dense output needs no extra work for RADAU5: always `true`.
+    pub fn prepare_dense(&mut self, _rhs: &mut (impl OdeRhs<N> + ?Sized)) -> bool {
+        true
+    }
+
+    /// Evaluate the collocation polynomial of the last step at `t` in
+    /// `[t_old, t]` (order 3 inside the step).
+    pub fn interpolate(&self, t: f64) -> [f64; N] {
+        if self.h_old == 0.0 {
+            return self.y;
+        }
+        let s = (t - self.t) / self.h_old;
+        std::array::from_fn(|i| {
+            self.y[i]
+                + s * (self.cont[0][i]
+                    + (s - C2M1) * (self.cont[1][i] + (s - C1M1) * self.cont[2][i]))
+        })
+    }
+}
