@@ -206,3 +206,127 @@ impl<const N: usize> Stepper<N> for AutoStepper<N> {
         Self::counters(self)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Asymptotic, Rigid};
+    use crate::solve::{run, Output, SolveOptions, StopReason};
+    use crate::Preset;
+
+    /// A non-stiff problem never switches, and `Auto` is DOP853 bit for bit.
+    #[test]
+    fn non_stiff_problem_stays_with_dop853_bit_for_bit() {
+        let mut rhs = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = y[1];
+            dy[1] = -y[0];
+            true
+        };
+        let mut a =
+            AutoStepper::new(Method::Auto, &mut rhs, 0.0, [1.0, 0.0], 1e-10, 1e-12).unwrap();
+        let mut d = Dop853::new(&mut rhs, 0.0, [1.0, 0.0], 1e-10, 1e-12).unwrap();
+        while a.t() < 50.0 {
+            a.step(&mut rhs, 50.0, f64::INFINITY).unwrap();
+            d.step(&mut rhs, 50.0, f64::INFINITY).unwrap();
+            assert_eq!(a.y(), d.y());
+        }
+        assert_eq!(a.switched_at(), None);
+        assert!(!a.is_implicit());
+        assert_eq!(a.counters(), d.counters);
+    }
+
+    /// Overdamped sedimentation on a rigid wall (`Delta'' = -xi Delta' /
+    /// Delta^(3/2) - 1`, xi = 100): `Auto` detects the stiffness, switches to
+    /// RADAU5, reaches T = 1e4 in a few thousand steps and follows the
+    /// corrected overdamped law (see the RADAU5 tests) through the switch;
+    /// the dense output is continuous across it. Driven through `dyn Stepper`.
+    #[test]
+    fn stiff_problem_switches_to_radau5_and_keeps_the_dense_output_continuous() {
+        let xi = 100.0;
+        let mut rhs = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = y[1];
+            dy[1] = -xi * y[1] / (y[0] * y[0].sqrt()) - 1.0;
+            y[0] > 0.0
+        };
+        let exact = |t: f64| {
+            let u = 1.0 + t / (2.0 * xi);
+            (u + (1.0 - u.powi(-3)) / (2.0 * xi * xi)).powi(-2)
+        };
+        let mut auto =
+            AutoStepper::new(Method::Auto, &mut rhs, 0.0, [1.0, -1.0 / xi], 1e-10, 1e-14).unwrap();
+        let s: &mut dyn Stepper<2> = &mut auto;
+        let mut prev_y = [1.0, -1.0 / xi];
+        let mut max_err: f64 = 0.0;
+        while s.t() < 1e4 {
+            s.step(&mut rhs, 1e4, f64::INFINITY).unwrap();
+            assert!(s.prepare_dense(&mut rhs));
+            let y_start = s.interpolate(s.t_old());
+            assert!(
+                (y_start[0] / prev_y[0] - 1.0).abs() < 1e-12,
+                "dense output jumps at t = {}",
+                s.t_old()
+            );
+            prev_y = *s.y();
+            max_err = max_err.max((s.y()[0] / exact(s.t()) - 1.0).abs());
+        }
+        let c = s.counters();
+        let t_switch = auto.switched_at().expect("stiffness detected");
+        assert!(auto.is_implicit());
+        assert!(t_switch > 0.0 && t_switch < 100.0, "switched at {t_switch}");
+        assert!(c.steps < 5000 && c.jac_evals > 0, "{c:?}");
+        assert!(max_err < 1e-6, "relative error {max_err:e}");
+    }
+
+    /// Driver level: the rigid-wall Fig. 2 case (xi = 0.1, alpha = pi/4), which
+    /// DOP853 alone cannot finish in 2e6 steps, ends at T = 100 with `Auto`, and
+    /// its late-time sedimentation follows the overdamped law of Appendix A,
+    /// `d(Delta^(-1/2))/dT = cos(alpha) / (2 xi)`, sampled through the RADAU5
+    /// dense output at T = 90 and 100.
+    #[test]
+    fn rigid_fig2_finishes_and_follows_the_overdamped_law() {
+        let case = Preset::Fig2.case();
+        let opts = SolveOptions {
+            t_end: case.t_end,
+            output: Output::Times(vec![90.0, 95.0, 100.0]),
+            ..Default::default()
+        };
+        let r = run(&Rigid::new(case.params), case.initial, &opts).unwrap();
+        let tr = &r.trajectory;
+        assert!(
+            matches!(tr.stop.reason, StopReason::EndTime),
+            "{:?}",
+            tr.stop
+        );
+        assert!(
+            tr.stats.steps < 20_000 && tr.stats.jac_evals > 0,
+            "{:?}",
+            tr.stats
+        );
+        let inv_sqrt = |i: usize| tr.samples[i].state.delta.powf(-0.5);
+        let slope = (inv_sqrt(2) - inv_sqrt(0)) / 10.0;
+        let expected = case.params.alpha().cos() / (2.0 * case.params.xi());
+        assert!(
+            (slope / expected - 1.0).abs() < 1e-6,
+            "slope {slope} vs {expected}"
+        );
+    }
+
+    /// Driver level: a non-stiff preset (Fig. 4, asymptotic model, crash at
+    /// the singular height) gives the same trajectory with `Auto` as with
+    /// DOP853 alone, bit for bit.
+    #[test]
+    fn non_stiff_preset_is_unchanged_by_auto() {
+        let case = Preset::Fig4.case();
+        let model = Asymptotic::new(case.params);
+        let opts = |method| SolveOptions {
+            t_end: case.t_end,
+            output: Output::Uniform(101),
+            method,
+            ..Default::default()
+        };
+        let a = run(&model, case.initial, &opts(Method::Auto)).unwrap();
+        let d = run(&model, case.initial, &opts(Method::Dop853)).unwrap();
+        assert_eq!(a.trajectory, d.trajectory);
+        assert_eq!(a.trajectory.stats.jac_evals, 0);
+    }
+}

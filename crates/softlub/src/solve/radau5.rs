@@ -6,7 +6,7 @@
 //!   decoupled by the eigen-decomposition of the Radau IIA matrix into one real
 //!   `N x N` system `(gamma/h I - J)` and one complex one
 //!   (`((alpha + i beta)/h I - J)`), both factored by a small partial-pivoting
-//!   LU ([`Lu`]).
+//!   LU (written here, no allocation).
 //! - Jacobian `J` by forward differences of the right-hand side, reused over
 //!   steps while the Newton iteration contracts fast (`theta <= 0.001`), as
 //!   RADAU5 does.
@@ -812,5 +812,378 @@ impl<const N: usize> Radau5<N> {
                 + s * (self.cont[0][i]
                     + (s - C2M1) * (self.cont[1][i] + (s - C1M1) * self.cont[2][i]))
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solve::dop853::Dop853;
+
+    /// Integrate to `t_end` and return the stepper.
+    fn integrate<const N: usize>(
+        rhs: &mut impl OdeRhs<N>,
+        y0: [f64; N],
+        t_end: f64,
+        rtol: f64,
+        atol: f64,
+    ) -> Radau5<N> {
+        let mut s = Radau5::new(rhs, 0.0, y0, rtol, atol).unwrap();
+        while s.t() < t_end {
+            s.step(rhs, t_end, f64::INFINITY).unwrap();
+            assert!(s.y().iter().all(|v| v.is_finite()));
+        }
+        s
+    }
+
+    /// The constants: `T T^-1 = I` and `A T = T Lambda^-1`, with the Radau IIA
+    /// matrix `A` in closed form (Hairer & Wanner II, Table IV.5.6) and
+    /// `Lambda = diag(gamma, [[alpha, -beta], [beta, alpha]])` the
+    /// block-diagonal form of `A^-1`.
+    #[test]
+    fn transformation_constants_diagonalise_the_radau_matrix() {
+        let s6 = 6f64.sqrt();
+        let a = [
+            [
+                (88.0 - 7.0 * s6) / 360.0,
+                (296.0 - 169.0 * s6) / 1800.0,
+                (-2.0 + 3.0 * s6) / 225.0,
+            ],
+            [
+                (296.0 + 169.0 * s6) / 1800.0,
+                (88.0 + 7.0 * s6) / 360.0,
+                (-2.0 - 3.0 * s6) / 225.0,
+            ],
+            [(16.0 - s6) / 36.0, (16.0 + s6) / 36.0, 1.0 / 9.0],
+        ];
+        let t = [[T11, T12, T13], [T21, T22, T23], [T31, 1.0, 0.0]];
+        let ti = [[TI11, TI12, TI13], [TI21, TI22, TI23], [TI31, TI32, TI33]];
+        let lam = [[U1, 0.0, 0.0], [0.0, ALPH, -BETA], [0.0, BETA, ALPH]];
+        let mul = |x: &[[f64; 3]; 3], y: &[[f64; 3]; 3]| -> [[f64; 3]; 3] {
+            std::array::from_fn(|i| {
+                std::array::from_fn(|j| (0..3).map(|k| x[i][k] * y[k][j]).sum())
+            })
+        };
+        let id = mul(&t, &ti);
+        let atl = mul(&mul(&a, &t), &lam);
+        for i in 0..3 {
+            for j in 0..3 {
+                let e = if i == j { 1.0 } else { 0.0 };
+                assert!(
+                    (id[i][j] - e).abs() < 1e-14,
+                    "T T^-1 [{i}][{j}] = {}",
+                    id[i][j]
+                );
+                assert!((atl[i][j] - t[i][j]).abs() < 1e-14, "A T Lambda [{i}][{j}]");
+            }
+        }
+        assert!((C1 - (4.0 - s6) / 10.0).abs() < 1e-16 && (C2 - (4.0 + s6) / 10.0).abs() < 1e-16);
+        assert!((DD1 + (13.0 + 7.0 * s6) / 3.0).abs() < 1e-14);
+        assert!((DD2 - (-13.0 + 7.0 * s6) / 3.0).abs() < 1e-14);
+    }
+
+    /// The LU solves real and complex systems (residual to round-off), pivots
+    /// past a zero leading entry, and reports a singular matrix.
+    #[test]
+    fn lu_solves_real_and_complex_systems() {
+        let a = [[0.0, 2.0, 1.0], [1.0, -1.0, 4.0], [3.0, 1.0, -2.0]];
+        let lu = Lu::factor(a).unwrap();
+        let x = [1.0, -2.0, 0.5];
+        let mut b: [f64; 3] = std::array::from_fn(|i| (0..3).map(|j| a[i][j] * x[j]).sum());
+        lu.solve(&mut b);
+        for i in 0..3 {
+            assert!((b[i] - x[i]).abs() < 1e-14, "{b:?}");
+        }
+        let c = |re, im| Cx { re, im };
+        let ac = [[c(0.0, 1.0), c(2.0, 0.0)], [c(1.0, -1.0), c(0.5, 3.0)]];
+        let xc = [c(1.0, 2.0), c(-3.0, 0.25)];
+        let mut bc: [Cx; 2] = std::array::from_fn(|i| ac[i][0] * xc[0] + ac[i][1] * xc[1]);
+        Lu::factor(ac).unwrap().solve(&mut bc);
+        for i in 0..2 {
+            assert!((bc[i] - xc[i]).magnitude() < 1e-14, "{bc:?}");
+        }
+        assert!(Lu::factor([[1.0, 2.0], [2.0, 4.0]]).is_none());
+    }
+
+    /// Van der Pol with mu = 1000 in Liénard-scaled time (Hairer & Wanner II,
+    /// eq. (IV.1.5'), eps = 1/mu^2 = 1e-6), y(0) = (2, 0), at t = 2. Reference
+    /// from the Test Set for IVP Solvers (Mazzia & Magherini, Univ. Bari),
+    /// problem VDPOL (mu = 1000, unscaled t = 2000):
+    /// y1 = 1.706167732170469, y2 = mu * (-0.8928097010248125e-3).
+    #[test]
+    fn van_der_pol_mu_1000_matches_the_test_set_reference() {
+        let eps = 1e-6;
+        let mut rhs = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = y[1];
+            dy[1] = ((1.0 - y[0] * y[0]) * y[1] - y[0]) / eps;
+            true
+        };
+        let (y1_ref, y2_ref) = (1.706167732170469, -0.8928097010248125);
+        let tight = integrate(&mut rhs, [2.0, 0.0], 2.0, 1e-12, 1e-12);
+        assert!((tight.y()[0] - y1_ref).abs() < 1e-9, "{:?}", tight.y());
+        assert!((tight.y()[1] - y2_ref).abs() < 1e-8, "{:?}", tight.y());
+        let loose = integrate(&mut rhs, [2.0, 0.0], 2.0, 1e-6, 1e-6);
+        assert!((loose.y()[0] - y1_ref).abs() < 1e-5, "{:?}", loose.y());
+        assert!((loose.y()[1] - y2_ref).abs() < 1e-4, "{:?}", loose.y());
+        // A stiff problem: a few hundred steps, not the ~1e6 an explicit method needs.
+        assert!(loose.counters.steps < 500, "{:?}", loose.counters);
+        assert!(
+            loose.counters.jac_evals >= 1
+                && loose.counters.jac_evals <= loose.counters.steps + loose.counters.rejected
+        );
+    }
+
+    /// Robertson's chemical kinetics (Hairer & Wanner II, eq. (IV.1.4)) up to
+    /// t = 1e11. Reference: Test Set for IVP Solvers, problem ROBER:
+    /// y = (0.2083340149701255e-7, 0.8333360770334713e-13, 0.9999999791665050).
+    /// The mass y1 + y2 + y3 = 1 is conserved by the method (linear invariant).
+    #[test]
+    fn robertson_matches_the_test_set_reference_and_conserves_mass() {
+        let mut rhs = |_t: f64, y: &[f64; 3], dy: &mut [f64; 3]| {
+            dy[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+            dy[1] = 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] * y[1];
+            dy[2] = 3e7 * y[1] * y[1];
+            true
+        };
+        let t_end = 1e11;
+        let mut s = Radau5::new(&mut rhs, 0.0, [1.0, 0.0, 0.0], 1e-8, 1e-20).unwrap();
+        let mut max_mass_err: f64 = 0.0;
+        while s.t() < t_end {
+            s.step(&mut rhs, t_end, f64::INFINITY).unwrap();
+            let y = s.y();
+            max_mass_err = max_mass_err.max((y[0] + y[1] + y[2] - 1.0).abs());
+        }
+        let y = s.y();
+        let yref = [
+            0.2083340149701255e-7,
+            0.8333360770334713e-13,
+            0.999_999_979_166_505,
+        ];
+        for i in 0..3 {
+            assert!(
+                ((y[i] - yref[i]) / yref[i]).abs() < 1e-5,
+                "y[{i}] = {:e} vs {:e}",
+                y[i],
+                yref[i]
+            );
+        }
+        assert!(max_mass_err < 1e-13, "mass error {max_mass_err:e}");
+        assert!(s.counters.steps < 1000, "{:?}", s.counters);
+    }
+
+    /// Rigid-wall sedimentation in the overdamped limit (Appendix A, kappa = 0,
+    /// alpha = 0): `Delta'' = -xi Delta'/Delta^(3/2) - 1`, xi = 100, from the
+    /// overdamped slope `Delta'(0) = -1/xi` at `Delta = 1`. The overdamped
+    /// solution is `Delta = u^-2`, `u = 1 + T/(2 xi)`; the inertial correction
+    /// (from `u' = 1/(2xi) + (2xi)^-1 (6u'^2/u^4 - 2u''/u^3)`) is
+    /// `u += (1 - u^-3)/(2 xi^2)`, relative size 1/xi^2 = 1e-4, with a remainder
+    /// O(xi^-4). The stiffness `xi/Delta^(3/2)` grows to 1.3e7 at T = 1e4.
+    #[test]
+    fn rigid_wall_sedimentation_follows_the_overdamped_law_in_few_steps() {
+        let xi = 100.0;
+        let mut rhs = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = y[1];
+            dy[1] = -xi * y[1] / (y[0] * y[0].sqrt()) - 1.0;
+            y[0] > 0.0
+        };
+        let y0 = [1.0, -1.0 / xi];
+        let mut s = Radau5::new(&mut rhs, 0.0, y0, 1e-10, 1e-14).unwrap();
+        let (mut max_lead, mut max_corr): (f64, f64) = (0.0, 0.0);
+        for t_out in [1.0, 10.0, 100.0, 1e3, 1e4] {
+            while s.t() < t_out {
+                s.step(&mut rhs, t_out, f64::INFINITY).unwrap();
+            }
+            let u = 1.0 + t_out / (2.0 * xi);
+            let lead = u.powi(-2);
+            let corr = (u + (1.0 - u.powi(-3)) / (2.0 * xi * xi)).powi(-2);
+            max_lead = max_lead.max((s.y()[0] / lead - 1.0).abs());
+            max_corr = max_corr.max((s.y()[0] / corr - 1.0).abs());
+        }
+        assert!(
+            max_lead < 1.5e-4 && max_lead > 1e-5,
+            "leading-order rel. error {max_lead:e}"
+        );
+        assert!(max_corr < 2e-7, "corrected rel. error {max_corr:e}");
+        let radau_steps = s.counters.steps;
+        assert!(radau_steps < 500, "{:?}", s.counters);
+        // DOP853 is limited by stability (h < 6.1 Delta^(3/2)/xi, about 5e9
+        // steps to T = 1e4): 20 times the RADAU5 step count (359 when written)
+        // takes it to T ~ 150, 1.5 % of the way.
+        let mut d = Dop853::new(&mut rhs, 0.0, y0, 1e-10, 1e-14).unwrap();
+        for _ in 0..20 * radau_steps {
+            d.step(&mut rhs, 1e4, f64::INFINITY).unwrap();
+        }
+        assert!(d.t() < 300.0, "DOP853 reached t = {}", d.t());
+    }
+
+    /// Dense output at step midpoints stays within the tolerance that the
+    /// error estimator controls (`0.1 rtol^(2/3)`, see the module doc): on the
+    /// harmonic oscillator (exact `cos t`) and on the overdamped sedimentation
+    /// (corrected closed form, accurate to ~1e-8, see the test above). It also
+    /// reproduces the step ends.
+    #[test]
+    fn dense_output_is_accurate_at_midpoints() {
+        let mut ho = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = y[1];
+            dy[1] = -y[0];
+            true
+        };
+        let xi = 100.0;
+        let mut sed = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = y[1];
+            dy[1] = -xi * y[1] / (y[0] * y[0].sqrt()) - 1.0;
+            y[0] > 0.0
+        };
+        let sed_exact = |t: f64| {
+            let u = 1.0 + t / (2.0 * xi);
+            (u + (1.0 - u.powi(-3)) / (2.0 * xi * xi)).powi(-2)
+        };
+        for rtol in [1e-6f64, 1e-8] {
+            let controlled = 0.1 * rtol.powf(2.0 / 3.0);
+            let mut s = Radau5::new(&mut ho, 0.0, [1.0, 0.0], rtol, rtol).unwrap();
+            let mut max_mid: f64 = 0.0;
+            while s.t() < 10.0 {
+                s.step(&mut ho, 10.0, f64::INFINITY).unwrap();
+                assert!(s.prepare_dense(&mut ho));
+                let (a, b) = (s.t_old(), s.t());
+                assert_eq!(s.interpolate(b), *s.y());
+                assert!((s.interpolate(a)[0] - s.y_old()[0]).abs() < 1e-14);
+                let tm = 0.5 * (a + b);
+                max_mid = max_mid.max((s.interpolate(tm)[0] - tm.cos()).abs());
+            }
+            assert!(
+                (s.y()[0] - 10f64.cos()).abs() < 10.0 * rtol,
+                "end error at rtol {rtol}"
+            );
+            assert!(
+                max_mid < controlled,
+                "oscillator midpoint error {max_mid:e} at rtol {rtol}"
+            );
+
+            let mut s = Radau5::new(&mut sed, 0.0, [1.0, -1.0 / xi], rtol, rtol * 1e-4).unwrap();
+            let mut max_mid: f64 = 0.0;
+            while s.t() < 1e4 {
+                s.step(&mut sed, 1e4, f64::INFINITY).unwrap();
+                let tm = 0.5 * (s.t_old() + s.t());
+                max_mid = max_mid.max((s.interpolate(tm)[0] / sed_exact(tm) - 1.0).abs());
+            }
+            assert!(
+                max_mid < controlled,
+                "sedimentation midpoint error {max_mid:e} at rtol {rtol}"
+            );
+        }
+    }
+
+    /// On a stiff problem whose every component is slaved to a smooth
+    /// solution (Prothero–Robinson `y' = -lambda (y - cos t) - sin t`,
+    /// lambda = 1e4) the filtered estimate allows steps of order 1: the step
+    /// ends stay within a few times the controlled tolerance
+    /// `atol' + rtol' |y|`, `rtol' = atol' = 0.1 rtol^(2/3)` (3.5x measured at
+    /// rtol = 1e-9: the filtered estimate is not sharp under the order
+    /// reduction of this problem, Hairer & Wanner II, section IV.15), and the
+    /// midpoints of the cubic
+    /// collocation polynomial do not (documented limitation of RADAU5's dense
+    /// output; softlub's slow variables are not slaved this way, see above).
+    #[test]
+    fn stiff_prothero_robinson_keeps_the_tolerance_at_step_ends() {
+        let lambda = 1e4;
+        let mut rhs = |t: f64, y: &[f64; 1], dy: &mut [f64; 1]| {
+            dy[0] = -lambda * (y[0] - t.cos()) - t.sin();
+            true
+        };
+        for rtol in [1e-6f64, 1e-9] {
+            let controlled = 0.1 * rtol.powf(2.0 / 3.0);
+            let mut s = Radau5::new(&mut rhs, 0.0, [1.0], rtol, rtol).unwrap();
+            let mut max_end: f64 = 0.0;
+            while s.t() < 10.0 {
+                s.step(&mut rhs, 10.0, f64::INFINITY).unwrap();
+                max_end = max_end.max((s.y()[0] - s.t().cos()).abs());
+            }
+            assert!(
+                max_end < 5.0 * controlled,
+                "end error {max_end:e} at rtol {rtol}"
+            );
+            assert!(s.counters.steps < 200, "{:?}", s.counters);
+        }
+    }
+
+    /// Dense output order on a non-stiff problem with fixed steps: halving h
+    /// divides the midpoint error by ~2^4 (local order 3 + 1).
+    #[test]
+    fn dense_output_has_order_three() {
+        let mut rhs = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = y[1];
+            dy[1] = -y[0];
+            true
+        };
+        let mid_err = |h: f64, rhs: &mut dyn OdeRhs<2>| {
+            let mut s = Radau5::new(rhs, 0.0, [1.0, 0.0], 0.5, 0.5).unwrap();
+            // One step of exactly h (the step is clipped at t_bound = h).
+            s.h = h;
+            s.step(rhs, h, h).unwrap();
+            assert_eq!(s.t(), h);
+            // Compare with the collocation solution itself, not with the
+            // exact solution: use the exact one, as the step is accurate to O(h^6).
+            (s.interpolate(0.5 * h)[0] - (0.5 * h).cos()).abs()
+        };
+        let (e1, e2) = (mid_err(0.2, &mut rhs), mid_err(0.1, &mut rhs));
+        let order = (e1 / e2).log2();
+        assert!(
+            (3.5..4.6).contains(&order),
+            "observed local order {order} ({e1:e}, {e2:e})"
+        );
+    }
+
+    /// A refused state shortens the step instead of producing NaN (as for
+    /// DOP853): y' = -1 from y = 1 with domain y > 0.
+    #[test]
+    fn domain_refusal_shrinks_step() {
+        let mut rhs = |_t: f64, y: &[f64; 1], dy: &mut [f64; 1]| {
+            dy[0] = -1.0;
+            y[0] > 0.0
+        };
+        let mut s = Radau5::new(&mut rhs, 0.0, [1.0], 1e-8, 1e-10).unwrap();
+        let mut err = None;
+        for _ in 0..10_000 {
+            if let Err(e) = s.step(&mut rhs, 2.0, f64::INFINITY) {
+                err = Some(e);
+                break;
+            }
+            assert!(s.y()[0] > 0.0);
+        }
+        assert!(
+            matches!(err, Some(Error::StepSizeTooSmall { .. })),
+            "{err:?}"
+        );
+        assert!((s.t() - 1.0).abs() < 1e-12, "t = {}", s.t());
+        assert!(s.counters.rejected > 0);
+    }
+
+    /// The Jacobian is reused while Newton converges fast: on a linear problem
+    /// (exact Jacobian, one-iteration convergence) it is evaluated once or twice.
+    #[test]
+    fn jacobian_is_reused_on_a_linear_problem() {
+        let mut rhs = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = -1000.0 * y[0] + y[1];
+            dy[1] = -y[1];
+            true
+        };
+        let s = integrate(&mut rhs, [1.0, 1.0], 10.0, 1e-8, 1e-10);
+        assert!((s.y()[1] - (-10f64).exp()).abs() < 1e-9);
+        assert!(s.counters.jac_evals <= 3, "{:?}", s.counters);
+        assert!(s.counters.steps > 10);
+    }
+
+    /// An initial state refused by the right-hand side is an error.
+    #[test]
+    fn refused_initial_state_is_an_error() {
+        let mut rhs = |_t: f64, y: &[f64; 1], dy: &mut [f64; 1]| {
+            dy[0] = 1.0;
+            y[0] > 0.0
+        };
+        assert!(matches!(
+            Radau5::new(&mut rhs, 0.0, [-1.0], 1e-8, 1e-10),
+            Err(Error::InvalidParameter { .. })
+        ));
     }
 }

@@ -1,4 +1,5 @@
-//! The run driver: integrates a [`Model`] with [`Dop853`], samples the
+//! The run driver: integrates a [`Model`] with the integrator chosen by
+//! [`SolveOptions::method`] (see [`super::auto`]), samples the
 //! output, watches the terminal events and classifies the stop.
 
 use super::auto::AutoStepper;
