@@ -107,6 +107,13 @@ impl<const N: usize> AutoStepper<N> {
             Inner::Radau(r) => r.y(),
         }
     }
+    /// Derivative at the current state.
+    pub fn f(&self) -> &[f64; N] {
+        match &self.inner {
+            Inner::Dop(d) => d.f(),
+            Inner::Radau(r) => r.f(),
+        }
+    }
     /// Start of the last accepted step.
     pub fn t_old(&self) -> f64 {
         match &self.inner {
@@ -189,6 +196,9 @@ impl<const N: usize> Stepper<N> for AutoStepper<N> {
     }
     fn y(&self) -> &[f64; N] {
         Self::y(self)
+    }
+    fn f(&self) -> &[f64; N] {
+        Self::f(self)
     }
     fn t_old(&self) -> f64 {
         Self::t_old(self)

@@ -11,7 +11,7 @@
 //! E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential
 //! Equations I*, 2nd ed., section II.10 (code DOP853).
 
-#![allow(clippy::needless_range_loop)] // index loops read like the formulas
+#![allow(clippy::needless_range_loop)] // index loops over small fixed arrays read like the formulas
 
 use super::dop853_tableau::{A, C, D, E3, E5};
 use crate::error::{Error, Result};

@@ -22,3 +22,6 @@ mod run;
 pub mod stepper;
 
 pub use run::{run, Run, Shape, DEFLECTION_WARN};
+
+#[cfg(test)]
+mod tests;

@@ -10,6 +10,8 @@ pub trait Stepper<const N: usize> {
     fn t(&self) -> f64;
     /// Current state.
     fn y(&self) -> &[f64; N];
+    /// Derivative `f(t, y)` at the current state.
+    fn f(&self) -> &[f64; N];
     /// Start of the last accepted step.
     fn t_old(&self) -> f64;
     /// Take one accepted step, never beyond `t_bound` nor longer than `h_max`.
@@ -31,6 +33,9 @@ impl<const N: usize> Stepper<N> for super::dop853::Dop853<N> {
     }
     fn y(&self) -> &[f64; N] {
         Self::y(self)
+    }
+    fn f(&self) -> &[f64; N] {
+        Self::f(self)
     }
     fn t_old(&self) -> f64 {
         Self::t_old(self)
@@ -55,6 +60,9 @@ impl<const N: usize> Stepper<N> for super::radau5::Radau5<N> {
     }
     fn y(&self) -> &[f64; N] {
         Self::y(self)
+    }
+    fn f(&self) -> &[f64; N] {
+        Self::f(self)
     }
     fn t_old(&self) -> f64 {
         Self::t_old(self)
