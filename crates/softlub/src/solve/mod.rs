@@ -16,6 +16,7 @@ pub use outcome::{
 
 pub mod auto;
 pub mod dop853;
+mod dop853_stages;
 mod dop853_tableau;
 pub mod radau5;
 mod run;
