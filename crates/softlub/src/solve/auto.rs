@@ -339,4 +339,61 @@ mod tests {
         assert_eq!(a.trajectory, d.trajectory);
         assert_eq!(a.trajectory.stats.jac_evals, 0);
     }
+
+    /// Driver level with RADAU5 throughout: the Fig. 4 crash at the normal
+    /// singular height is found at the same time as with DOP853 (to 1e-10),
+    /// and the uniformly sampled rigid-wall Fig. 5 trajectory (stiff late
+    /// sedimentation) agrees with DOP853's samples to the accuracy of the
+    /// RADAU5 dense output (`0.1 rtol^(2/3)` ~ 2e-8 at rtol = 1e-10).
+    #[test]
+    fn radau5_in_the_driver_finds_the_same_events_and_samples() {
+        let case = Preset::Fig4.case();
+        let model = Asymptotic::new(case.params);
+        let opts = |method, output| SolveOptions {
+            t_end: case.t_end,
+            output,
+            method,
+            ..Default::default()
+        };
+        let r = run(
+            &model,
+            case.initial,
+            &opts(Method::Radau5, Output::EndsOnly),
+        )
+        .unwrap();
+        let d = run(
+            &model,
+            case.initial,
+            &opts(Method::Dop853, Output::EndsOnly),
+        )
+        .unwrap();
+        assert_eq!(r.trajectory.stop.reason.name(), "singularity");
+        assert_eq!(r.trajectory.stop.reason, d.trajectory.stop.reason);
+        assert!((r.trajectory.stop.t - d.trajectory.stop.t).abs() < 1e-10);
+
+        let case = Preset::Fig5Slow.case();
+        let model = Rigid::new(case.params);
+        let opts = |method| SolveOptions {
+            t_end: case.t_end,
+            output: Output::Uniform(51),
+            method,
+            ..Default::default()
+        };
+        let r = run(&model, case.initial, &opts(Method::Radau5)).unwrap();
+        let d = run(&model, case.initial, &opts(Method::Dop853)).unwrap();
+        assert_eq!(r.trajectory.samples.len(), d.trajectory.samples.len());
+        let mut max_rel: f64 = 0.0;
+        for (a, b) in r.trajectory.samples.iter().zip(&d.trajectory.samples) {
+            assert_eq!(a.t, b.t);
+            max_rel = max_rel.max((a.state.delta / b.state.delta - 1.0).abs());
+            max_rel = max_rel.max((a.state.x_g - b.state.x_g).abs() / b.state.x_g.abs().max(1.0));
+        }
+        assert!(max_rel < 1e-7, "max relative sample difference {max_rel:e}");
+        assert!(
+            r.trajectory.stats.steps * 20 < d.trajectory.stats.steps,
+            "{:?} vs {:?}",
+            r.trajectory.stats,
+            d.trajectory.stats
+        );
+    }
 }
