@@ -321,23 +321,25 @@ mod tests {
         );
     }
 
-    /// Driver level: a non-stiff preset (Fig. 4, asymptotic model, crash at
-    /// the singular height) gives the same trajectory with `Auto` as with
-    /// DOP853 alone, bit for bit.
+    /// Driver level: the non-stiff presets (asymptotic model: Fig. 4 and
+    /// Fig. 5 slow, crash at the singular height; Fig. 2, oscillations) give
+    /// the same trajectory with `Auto` as with DOP853 alone, bit for bit.
     #[test]
-    fn non_stiff_preset_is_unchanged_by_auto() {
-        let case = Preset::Fig4.case();
-        let model = Asymptotic::new(case.params);
-        let opts = |method| SolveOptions {
-            t_end: case.t_end,
-            output: Output::Uniform(101),
-            method,
-            ..Default::default()
-        };
-        let a = run(&model, case.initial, &opts(Method::Auto)).unwrap();
-        let d = run(&model, case.initial, &opts(Method::Dop853)).unwrap();
-        assert_eq!(a.trajectory, d.trajectory);
-        assert_eq!(a.trajectory.stats.jac_evals, 0);
+    fn non_stiff_presets_are_unchanged_by_auto() {
+        for preset in [Preset::Fig4, Preset::Fig5Slow, Preset::Fig2] {
+            let case = preset.case();
+            let model = Asymptotic::new(case.params);
+            let opts = |method| SolveOptions {
+                t_end: case.t_end,
+                output: Output::Uniform(101),
+                method,
+                ..Default::default()
+            };
+            let a = run(&model, case.initial, &opts(Method::Auto)).unwrap();
+            let d = run(&model, case.initial, &opts(Method::Dop853)).unwrap();
+            assert_eq!(a.trajectory, d.trajectory, "{}", preset.name());
+            assert_eq!(a.trajectory.stats.jac_evals, 0);
+        }
     }
 
     /// Driver level with RADAU5 throughout: the Fig. 4 crash at the normal
