@@ -4,10 +4,18 @@
 //! Stiffness is detected with Hairer's test for DOP853: the quotient
 //! `h |lambda| ~ h ||f(y_new) - k_12|| / ||y_new - Y_12||` of the two last
 //! stages (both at `c = 1`) estimates how far the step sits along the
-//! dominant eigenvalue; above 6.1 the step is limited by the stability region,
-//! not by accuracy. After 15 such accepted steps (a run of 6 non-stiff steps
-//! resets the count) the problem is declared stiff and the integration goes on
-//! with RADAU5 from the current state.
+//! dominant eigenvalue. DOP853's stability boundary on the negative real axis
+//! is near 6.1 (Hairer's threshold); here the switch threshold is
+//! [`STIFF_H_LAMBDA`] = 4: on softlub's stiff runs the estimate, rough for a
+//! nonlinear 6-d system, plateaus at 5-6.4 for thousands of stability-limited
+//! steps before crossing 6.1 often enough, and wherever it stays above 4
+//! RADAU5 is measured to be the cheaper method at the default tolerances (on
+//! the presets and on a 300-case random sweep of all three models, 4 instead
+//! of 6.1 saves 47 % of the right-hand-side evaluations on the rigid model,
+//! 42 % on the order-reduced one, 9 % on the asymptotic one, with the same
+//! stops). After 15 such accepted steps (a run of 6 steps below resets the
+//! count) the problem is declared stiff and the integration goes on with
+//! RADAU5 from the current state; it does not switch back.
 //!
 //! The switch is made at the *start* of the next step, so that the dense
 //! output of the step just taken (used by the driver for samples and events)
@@ -24,8 +32,10 @@ use super::radau5::Radau5;
 use super::stepper::Stepper;
 use crate::error::Result;
 
-/// Stability boundary of DOP853 along the negative real axis (Hairer).
-pub const STIFF_H_LAMBDA: f64 = 6.1;
+/// Stiffness indicator `h |lambda|` above which a DOP853 step counts as
+/// stability-limited (Hairer uses 6.1, DOP853's stability boundary; see the
+/// module doc for why 4).
+pub const STIFF_H_LAMBDA: f64 = 4.0;
 /// Number of stiff-looking accepted steps that triggers the switch.
 pub const STIFF_STEPS: usize = 15;
 /// Consecutive non-stiff steps that reset the stiff count.

@@ -21,7 +21,8 @@ pub enum Method {
     /// The implicit RADAU5 throughout (for stiff problems).
     Radau5,
     /// DOP853, switching once to RADAU5 when Hairer's stiffness test fires
-    /// (`h |lambda| > 6.1` in 15 recent accepted steps). The default.
+    /// (`h |lambda| > 4` in 15 recent accepted steps, see
+    /// [`crate::solve::auto`]). The default.
     #[default]
     Auto,
 }
