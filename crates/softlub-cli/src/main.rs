@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 mod cmd_predict;
 mod cmd_run;
+mod cmd_units;
 mod io;
 mod setup;
 
@@ -23,6 +24,8 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Print every closed-form prediction of the paper for the parameters.
     Predict(cmd_predict::PredictArgs),
+    /// SI inputs to epsilon, xi, kappa, scales, wall regime and validity checks.
+    Units(cmd_units::UnitsArgs),
 }
 
 fn main() -> ExitCode {
@@ -30,6 +33,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Run(a) => cmd_run::run(a),
         Command::Predict(a) => cmd_predict::run(a),
+        Command::Units(a) => cmd_units::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
