@@ -1,7 +1,8 @@
-//! The run driver: integrates a [`Model`] with [`Dop853`], samples the
+//! The run driver: integrates a [`Model`] with the integrator chosen by
+//! [`SolveOptions::method`] (see [`super::auto`]), samples the
 //! output, watches the terminal events and classifies the stop.
 
-use super::dop853::Dop853;
+use super::auto::AutoStepper;
 use super::options::{Output, SolveOptions};
 use super::outcome::{
     Block, Diagnostics, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning,
@@ -162,7 +163,7 @@ pub fn run<M: Model + ?Sized>(
                         steps: counters.steps,
                         rejected: counters.rejected,
                         rhs_evals: counters.rhs_evals,
-                        jac_evals: 0,
+                        jac_evals: counters.jac_evals,
                     },
                 },
                 shape: rec.shape,
@@ -185,12 +186,12 @@ pub fn run<M: Model + ?Sized>(
         model.derivative(y, dy);
         true
     };
-    let mut ode = Dop853::new(&mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
+    let mut ode = AutoStepper::new(opts.method, &mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
     rec.observe(0.0, &y0);
     let contact_tol = (floor * opts.singular_rtol).max(1e-12);
 
     loop {
-        if ode.counters.steps >= opts.max_steps {
+        if ode.counters().steps >= opts.max_steps {
             return Err(Error::TooManySteps {
                 t: ode.t(),
                 max_steps: opts.max_steps,
@@ -208,7 +209,7 @@ pub fn run<M: Model + ?Sized>(
                 .iter()
                 .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < SINGULAR_COLLAPSE_RTOL)
             {
-                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
+                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters());
             }
             if y[0] - floor < 1e-6 * floor.max(1e-3) {
                 let stop = Stop {
@@ -216,7 +217,7 @@ pub fn run<M: Model + ?Sized>(
                     reason: StopReason::Contact { floor },
                     state: State::from_array(&y),
                 };
-                return finish(samples, stop, rec, ode.counters);
+                return finish(samples, stop, rec, ode.counters());
             }
             return Err(e);
         }
@@ -235,7 +236,7 @@ pub fn run<M: Model + ?Sized>(
                 reason: StopReason::LubricationLost { threshold: lub },
                 state: State::from_array(&yc),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
         let needs_dense = (next < times.len() && times[next] <= t) || rec.reversal_pending(&y);
         if needs_dense {
@@ -258,7 +259,7 @@ pub fn run<M: Model + ?Sized>(
             let dt = time_to_barrier(dist, -side * y[3], -side * f[3]);
             if dt < opts.arrival_tol || dist / s.height < opts.singular_rtol {
                 let stop = singular_stop(model, t + dt.min(opts.arrival_tol), &y, s);
-                return finish(samples, stop, rec, ode.counters);
+                return finish(samples, stop, rec, ode.counters());
             }
         }
         let dist = y[0] - floor;
@@ -269,7 +270,7 @@ pub fn run<M: Model + ?Sized>(
                 reason: StopReason::Contact { floor },
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
         if t >= opts.t_end {
             let stop = Stop {
@@ -277,7 +278,7 @@ pub fn run<M: Model + ?Sized>(
                 reason: StopReason::EndTime,
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
     }
 }
