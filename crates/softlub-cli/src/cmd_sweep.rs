@@ -74,6 +74,9 @@ struct SolverFile {
     /// (default 1e-11 as in `softlub run`; 1e-6 is 1.6x faster and changes no
     /// class, see docs/sweeps.md).
     singular_rtol: Option<f64>,
+    /// Predicted time-to-arrival below which a singular height counts as
+    /// reached (default 1e-10 as in `softlub run`).
+    arrival_tol: Option<f64>,
     /// Maximum accepted steps per trajectory (default 2e6).
     max_steps: Option<usize>,
 }
@@ -186,6 +189,7 @@ pub fn model_kind(m: ModelChoice) -> ModelKind {
         ModelChoice::Asymptotic => ModelKind::Asymptotic,
         ModelChoice::Rigid => ModelKind::Rigid,
         ModelChoice::OrderReduced => ModelKind::OrderReduced,
+        ModelChoice::Full => ModelKind::Full,
     }
 }
 
@@ -207,10 +211,19 @@ pub fn load(path: &Path) -> Result<Loaded> {
         .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.message().replace('\n', " ")))?;
     let ctx = || format!("{}", path.display());
     let setup = file.base.resolve().with_context(ctx)?;
+    if setup.model == ModelChoice::Full {
+        bail!(
+            "{}: model = \"full\" is not available in sweeps (use asymptotic, rigid or order-reduced)",
+            path.display()
+        );
+    }
     let mut opts = setup.opts;
     if let Some(sv) = &file.solver {
         if let Some(r) = sv.singular_rtol {
             opts.singular_rtol = r;
+        }
+        if let Some(a) = sv.arrival_tol {
+            opts.arrival_tol = a;
         }
         if let Some(m) = sv.max_steps {
             opts.max_steps = m;
@@ -306,7 +319,8 @@ fn canonical(s: &Sweep, c: &ClassifyOptions) -> Value {
             "delta0": i.delta, "x_g0": i.x_g, "theta0": i.theta,
             "delta_dot0": i.delta_dot, "x_dot0": i.x_g_dot, "theta_dot0": i.theta_dot,
             "t_end": o.t_end, "rtol": o.rtol, "atol": o.atol, "contact_floor": o.contact_floor,
-            "singular_rtol": o.singular_rtol, "max_steps": o.max_steps,
+            "arrival_tol": o.arrival_tol, "singular_rtol": o.singular_rtol,
+            "max_steps": o.max_steps, "method": format!("{:?}", o.method),
         },
         "axes": s.grid().iter().map(|g| json!({"name": g.axis.name(), "values": g.values})).collect::<Vec<_>>(),
         "sample": s.sample(),

@@ -3,11 +3,14 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod cmd_compare;
+mod cmd_forces;
 mod cmd_merge;
 mod cmd_predict;
 mod cmd_run;
 mod cmd_sweep;
 mod cmd_threshold;
+mod cmd_units;
 mod io;
 mod plot_sweep;
 mod setup;
@@ -27,6 +30,12 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Print every closed-form prediction of the paper for the parameters.
     Predict(cmd_predict::PredictArgs),
+    /// SI inputs to epsilon, xi, kappa, scales, wall regime and validity checks.
+    Units(cmd_units::UnitsArgs),
+    /// Asymptotic, order-reduced and full thin-film models side by side.
+    Compare(cmd_compare::CompareArgs),
+    /// Steady drags from the full thin-film equation, beside Eq. (3drag).
+    Forces(cmd_forces::ForcesArgs),
     /// Run a parameter sweep: classified outcomes in resumable chunks.
     Sweep(cmd_sweep::SweepArgs),
     /// Join the outputs of `sweep --shard K/N` runs into one results.csv.
@@ -40,6 +49,9 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Run(a) => cmd_run::run(a),
         Command::Predict(a) => cmd_predict::run(a),
+        Command::Units(a) => cmd_units::run(a),
+        Command::Forces(a) => cmd_forces::run(a),
+        Command::Compare(a) => cmd_compare::run(a),
         Command::Sweep(a) => cmd_sweep::run(a),
         Command::Merge(a) => cmd_merge::run(a),
         Command::Threshold(a) => cmd_threshold::run(a),

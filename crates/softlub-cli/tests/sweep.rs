@@ -204,7 +204,7 @@ fn shards_merge_into_the_same_bytes_and_bad_sets_are_refused() {
 #[test]
 fn a_killed_sweep_resumes_to_the_same_bytes() {
     let d = tempfile::tempdir().unwrap();
-    // 3000 trajectories in 60 chunks: a few seconds on one thread.
+    // 6000 trajectories in 120 chunks: a few seconds on one thread.
     let cfg = write(
         d.path(),
         "s.toml",
@@ -216,7 +216,7 @@ rtol = 1e-8
 atol = 1e-10
 [axes]
 alpha_deg = { linspace = [20.0, 60.0, 6] }
-x_dot0 = { linspace = [0.0, 5.0, 500] }
+x_dot0 = { linspace = [0.0, 5.0, 1000] }
 "#,
     );
     let (killed, clean) = (d.path().join("killed"), d.path().join("clean"));
@@ -259,7 +259,7 @@ x_dot0 = { linspace = [0.0, 5.0, 500] }
     child.wait().unwrap();
     assert!(!killed.join("results.csv").exists(), "killed too late");
     let done = std::fs::read_dir(&chunks).unwrap().count();
-    assert!(done < 60, "the sweep finished before the kill");
+    assert!(done < 120, "the sweep finished before the kill");
     // Resume, with another thread count, and compare with a clean run.
     let st = bin().args(args(&killed, "2")).status().unwrap();
     assert!(st.success());
@@ -269,7 +269,7 @@ x_dot0 = { linspace = [0.0, 5.0, 500] }
         std::fs::read(killed.join("results.csv")).unwrap(),
         std::fs::read(clean.join("results.csv")).unwrap(),
     );
-    assert_eq!(a.iter().filter(|&&c| c == b'\n').count(), 3001);
+    assert_eq!(a.iter().filter(|&&c| c == b'\n').count(), 6001);
     assert!(a == b, "resumed results differ from an uninterrupted run");
 }
 

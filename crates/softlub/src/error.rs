@@ -21,6 +21,14 @@ pub enum Error {
     /// Two inputs that cannot be given together, or an input that needs another.
     #[error("inconsistent input: {0}")]
     Inconsistent(String),
+    /// A required input was not given.
+    #[error("missing input {field}: {what}")]
+    Missing {
+        /// Name of the field, as written in configs (`r`, `eta`, ...).
+        field: &'static str,
+        /// What the field is, with its unit.
+        what: &'static str,
+    },
     /// The integrator could not continue: step size fell below round-off.
     #[error("step size too small at t = {t} (h = {h})")]
     StepSizeTooSmall {
@@ -36,6 +44,16 @@ pub enum Error {
         t: f64,
         /// The limit.
         max_steps: usize,
+    },
+    /// An iterative solve (Newton on the full model's pressure) did not converge.
+    #[error("{what} did not converge after {iterations} iterations (at parameter {parameter})")]
+    NoConvergence {
+        /// What was being solved.
+        what: &'static str,
+        /// Iterations spent.
+        iterations: usize,
+        /// The continuation parameter reached (kappa for steady forces), or 0.
+        parameter: f64,
     },
 }
 

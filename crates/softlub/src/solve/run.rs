@@ -1,9 +1,12 @@
-//! The run driver: integrates a [`Model`] with [`Dop853`], samples the
+//! The run driver: integrates a [`Model`] with the integrator chosen by
+//! [`SolveOptions::method`] (see [`super::auto`]), samples the
 //! output, watches the terminal events and classifies the stop.
 
-use super::dop853::Dop853;
+use super::auto::AutoStepper;
 use super::options::{Output, SolveOptions};
-use super::outcome::{Block, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning};
+use super::outcome::{
+    Block, Diagnostics, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning,
+};
 use crate::error::{Error, Result};
 use crate::model::{Model, SingularHeight};
 use crate::params::{InitialState, State};
@@ -29,6 +32,38 @@ pub struct Shape {
     pub delta_max: f64,
     /// First time `X_G'` changed sign (a reversal), if it did.
     pub reversal_t: Option<f64>,
+}
+
+impl Shape {
+    /// The shape seen through the samples of a trajectory only (for solvers
+    /// that do not track it step by step, e.g. the full model); the reversal
+    /// time is interpolated linearly between samples.
+    pub fn from_samples(samples: &[Sample]) -> Self {
+        let mut sh = Shape {
+            delta_min: f64::INFINITY,
+            delta_max: f64::NEG_INFINITY,
+            ..Shape::default()
+        };
+        let mut prev_sign = 0.0;
+        let x0 = samples.first().map(|s| s.state.x_g_dot).unwrap_or(0.0);
+        for (i, s) in samples.iter().enumerate() {
+            sh.delta_min = sh.delta_min.min(s.state.delta);
+            sh.delta_max = sh.delta_max.max(s.state.delta);
+            let sg = s.state.delta_dot.signum();
+            if s.state.delta_dot != 0.0 {
+                if prev_sign != 0.0 && sg != prev_sign {
+                    sh.delta_extrema += 1;
+                }
+                prev_sign = sg;
+            }
+            if sh.reversal_t.is_none() && i > 0 && x0 != 0.0 && s.state.x_g_dot * x0 < 0.0 {
+                let a = &samples[i - 1];
+                let (va, vb) = (a.state.x_g_dot, s.state.x_g_dot);
+                sh.reversal_t = Some(a.t + (s.t - a.t) * va / (va - vb));
+            }
+        }
+        sh
+    }
 }
 
 /// A trajectory together with its shape summary.
@@ -128,7 +163,7 @@ pub fn run<M: Model + ?Sized>(
                         steps: counters.steps,
                         rejected: counters.rejected,
                         rhs_evals: counters.rhs_evals,
-                        jac_evals: 0,
+                        jac_evals: counters.jac_evals,
                     },
                 },
                 shape: rec.shape,
@@ -151,18 +186,19 @@ pub fn run<M: Model + ?Sized>(
         model.derivative(y, dy);
         true
     };
-    let mut ode = Dop853::new(&mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
+    let mut ode = AutoStepper::new(opts.method, &mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
     rec.observe(0.0, &y0);
     let contact_tol = (floor * opts.singular_rtol).max(1e-12);
 
     loop {
-        if ode.counters.steps >= opts.max_steps {
+        if ode.counters().steps >= opts.max_steps {
             return Err(Error::TooManySteps {
                 t: ode.t(),
                 max_steps: opts.max_steps,
             });
         }
-        if let Err(e) = ode.step(&mut rhs, opts.t_end, f64::INFINITY) {
+        let h_max = approach_limit(&sides, floor, ode.y(), ode.f());
+        if let Err(e) = ode.step(&mut rhs, opts.t_end, h_max) {
             // A step-size collapse next to a singular height or the floor is
             // that event: either reached to round-off, or a finite-time
             // blow-up of the velocities on the way into it (the tangential
@@ -173,7 +209,7 @@ pub fn run<M: Model + ?Sized>(
                 .iter()
                 .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < SINGULAR_COLLAPSE_RTOL)
             {
-                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
+                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters());
             }
             if y[0] - floor < 1e-6 * floor.max(1e-3) {
                 let stop = Stop {
@@ -181,7 +217,7 @@ pub fn run<M: Model + ?Sized>(
                     reason: StopReason::Contact { floor },
                     state: State::from_array(&y),
                 };
-                return finish(samples, stop, rec, ode.counters);
+                return finish(samples, stop, rec, ode.counters());
             }
             return Err(e);
         }
@@ -200,7 +236,7 @@ pub fn run<M: Model + ?Sized>(
                 reason: StopReason::LubricationLost { threshold: lub },
                 state: State::from_array(&yc),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
         let needs_dense = (next < times.len() && times[next] <= t) || rec.reversal_pending(&y);
         if needs_dense {
@@ -215,19 +251,26 @@ pub fn run<M: Model + ?Sized>(
         }
         rec.observe(t, &y);
 
-        if let Some((s, _)) = sides
-            .iter()
-            .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < opts.singular_rtol)
-        {
-            return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
+        // Arrival at a barrier: predicted remaining time below arrival_tol,
+        // or relative distance below singular_rtol.
+        let f = *ode.f();
+        for (s, side) in &sides {
+            let dist = side * (y[0] - s.height);
+            let dt = time_to_barrier(dist, -side * y[3], -side * f[3]);
+            if dt < opts.arrival_tol || dist / s.height < opts.singular_rtol {
+                let stop = singular_stop(model, t + dt.min(opts.arrival_tol), &y, s);
+                return finish(samples, stop, rec, ode.counters());
+            }
         }
-        if y[0] - floor < contact_tol {
+        let dist = y[0] - floor;
+        let dt = time_to_barrier(dist, -y[3], -f[3]);
+        if dt < opts.arrival_tol || dist < contact_tol {
             let stop = Stop {
-                t,
+                t: t + dt.min(opts.arrival_tol),
                 reason: StopReason::Contact { floor },
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
         if t >= opts.t_end {
             let stop = Stop {
@@ -235,8 +278,39 @@ pub fn run<M: Model + ?Sized>(
                 reason: StopReason::EndTime,
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
+    }
+}
+
+/// Largest step that keeps the next step short of the nearest barrier
+/// (singular height or floor): a fifth of the predicted time to reach it from the
+/// current gap, velocity and acceleration. Approaching a barrier, steps then
+/// shrink geometrically instead of being refused stage by stage.
+fn approach_limit(sides: &[(SingularHeight, f64)], floor: f64, y: &[f64; 6], f: &[f64; 6]) -> f64 {
+    let mut t = time_to_barrier(y[0] - floor, -y[3], -f[3]);
+    for (s, side) in sides {
+        t = t.min(time_to_barrier(
+            side * (y[0] - s.height),
+            -side * y[3],
+            -side * f[3],
+        ));
+    }
+    APPROACH_FRACTION * t
+}
+
+/// Fraction of the predicted time to the nearest barrier a step may take.
+const APPROACH_FRACTION: f64 = 0.2;
+
+/// Predicted time to cover `dist > 0` at speed `v` and acceleration `a`
+/// towards the barrier (infinite if not approaching).
+fn time_to_barrier(dist: f64, v: f64, a: f64) -> f64 {
+    if a > 0.0 {
+        (2.0 * dist) / (v + (v * v + 2.0 * a * dist).sqrt()).max(f64::MIN_POSITIVE)
+    } else if v > 0.0 {
+        dist / v
+    } else {
+        f64::INFINITY
     }
 }
 
@@ -378,8 +452,20 @@ impl Recorder {
         if self.params.kappa() == 0.0 {
             return;
         }
+        if self.seen_negative_mass && self.seen_tangential && self.seen_deflection {
+            return;
+        }
         let st = State::from_array(y);
-        let dg = diagnostics(&self.params, &st);
+        let dg = if self.seen_deflection {
+            // Cheap part only: the deflection ratio needs max |P0|.
+            Diagnostics {
+                m_z: crate::model::asymptotic_m_z(&self.params, y[0]),
+                one_minus_3a: 1.0 - 3.0 * crate::model::asymptotic_a(&self.params, y[0]),
+                deflection_ratio: 0.0,
+            }
+        } else {
+            diagnostics(&self.params, &st)
+        };
         if self.has_mass_matrix && !self.seen_negative_mass && dg.m_z < 0.0 {
             self.seen_negative_mass = true;
             self.warnings.push(Warning {
