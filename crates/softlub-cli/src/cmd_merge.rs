@@ -164,6 +164,13 @@ pub fn run(a: &MergeArgs) -> Result<()> {
     let target = concatenate(&a.out, &m, &head, |c| {
         chunk_path(&a.shards[owner[c as usize].expect("checked")], c)
     })?;
+    #[cfg(feature = "parquet")]
+    crate::parquet_out::write(
+        &target,
+        &a.out.join("results.parquet"),
+        head.split(',').take_while(|c| *c != "outcome").count(),
+        m.chunk_size,
+    )?;
     println!(
         "merged {} shard folders: {} rows, {} chunks -> {}",
         a.shards.len(),

@@ -704,6 +704,13 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     if complete {
         let out = a.out.clone();
         let target = concatenate(&a.out, &m, &header(&l.sweep), |c| chunk_path(&out, c))?;
+        #[cfg(feature = "parquet")]
+        crate::parquet_out::write(
+            &target,
+            &a.out.join("results.parquet"),
+            l.sweep.columns().len(),
+            m.chunk_size,
+        )?;
         if !a.quiet {
             println!(
                 "sweep {}: {} rows ({} computed now, {} chunks) -> {}",

@@ -12,6 +12,8 @@ mod cmd_sweep;
 mod cmd_threshold;
 mod cmd_units;
 mod io;
+#[cfg(feature = "parquet")]
+mod parquet_out;
 mod plot_sweep;
 mod setup;
 

@@ -481,3 +481,51 @@ fn outcome_map_png_and_svg() {
     ]);
     assert!(e.contains("\"nope\" is not a numeric column"), "{e}");
 }
+
+#[cfg(feature = "parquet")]
+#[test]
+fn parquet_has_the_rows_of_the_csv() {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let d = tempfile::tempdir().unwrap();
+    let cfg = write(d.path(), "s.toml", SMALL);
+    let out = d.path().join("out");
+    ok(&[
+        "sweep",
+        "--config",
+        s(&cfg),
+        "--out",
+        s(&out),
+        "--chunk-size",
+        "30",
+        "--quiet",
+    ]);
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let r = SerializedFileReader::new(std::fs::File::open(out.join("results.parquet")).unwrap())
+        .unwrap();
+    let meta = r.metadata();
+    assert_eq!(meta.file_metadata().num_rows(), 84);
+    assert_eq!(meta.num_row_groups(), 3);
+    for (row, line) in r.get_row_iter(None).unwrap().zip(csv.lines().skip(1)) {
+        let row = row.unwrap();
+        let cells: Vec<&str> = line.split(',').collect();
+        let cols: Vec<(String, Field)> = row
+            .get_column_iter()
+            .map(|(n, f)| (n.clone(), f.clone()))
+            .collect();
+        assert_eq!(
+            cols[0],
+            (
+                "alpha_deg".to_string(),
+                Field::Double(cells[0].parse().unwrap())
+            )
+        );
+        assert_eq!(cols[2].1, Field::Str(cells[2].to_string()));
+        // t_stop, and a null reversal_t when there is none.
+        assert_eq!(cols[5].1, Field::Double(cells[5].parse().unwrap()));
+        if cells[14].is_empty() {
+            assert_eq!(cols[14].1, Field::Null);
+        }
+        assert_eq!(cols[16].1, Field::Long(cells[16].parse().unwrap()));
+    }
+}
