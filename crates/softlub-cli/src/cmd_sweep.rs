@@ -22,7 +22,7 @@ pub const DEFAULT_CHUNK_SIZE: u64 = 4096;
 /// Arguments of `softlub sweep`.
 #[derive(Debug, Clone, Args)]
 pub struct SweepArgs {
-    /// Sweep definition (TOML: [base], [axes], optional [sample], [classify]).
+    /// Sweep definition (TOML: [base], [axes], optional [sample], [classify], [solver]; see docs/sweeps.md).
     #[arg(long)]
     pub config: PathBuf,
     /// Output folder: manifest.json, chunks/, results.csv.
@@ -607,9 +607,15 @@ fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
     let pb = indicatif::ProgressBar::new(total);
     pb.set_style(
         indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} trajectories  {per_sec}  ETA {eta}  {msg}",
+            "{bar:40} {pos}/{len} trajectories  {rate}  ETA {eta}  {msg}",
         )
-        .expect("valid template"),
+        .expect("valid template")
+        .with_key(
+            "rate",
+            |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0} trajectories/s", s.per_sec());
+            },
+        ),
     );
     pb
 }

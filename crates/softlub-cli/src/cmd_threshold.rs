@@ -151,7 +151,11 @@ pub fn run(a: &ThresholdArgs) -> Result<()> {
         println!(
             "{:>12} {:>10} {:>14} {:>12} {:>10}  above threshold",
             axis.name(),
-            "alpha_deg",
+            if axis == Axis::AlphaDeg {
+                "alpha"
+            } else {
+                "alpha_deg"
+            },
             "u_threshold",
             "u_c",
             "rel.diff"
@@ -168,7 +172,11 @@ pub fn run(a: &ThresholdArgs) -> Result<()> {
             println!(
                 "{:>12} {:>10.4} {:>14} {:>12.7} {:>10}  {}",
                 l.value,
-                l.base.params.alpha().to_degrees(),
+                if axis == Axis::AlphaDeg {
+                    l.base.params.alpha()
+                } else {
+                    l.base.params.alpha().to_degrees()
+                },
                 u,
                 l.t.u_c,
                 rd,

@@ -420,6 +420,38 @@ mod tests {
     }
 
     #[test]
+    fn steep_incline_settles_at_the_closed_form_terminal_state() {
+        // At alpha = 60 deg (Fig. 5 otherwise), Delta_inf ~ 0.708 lies above
+        // Delta_c1 ~ 0.620, so steady sliding is reachable; Eqs. (ssv), (ssh)
+        // are exact fixed points of (tdirect).
+        let c = Preset::Fig5Fast.case();
+        let base = Base {
+            model: ModelKind::Asymptotic,
+            params: c.params,
+            initial: c.initial,
+            opts: SolveOptions {
+                t_end: 200.0,
+                output: Output::EndsOnly,
+                rtol: 1e-8,
+                atol: 1e-10,
+                ..Default::default()
+            },
+        }
+        .with(&[(crate::sweep::Axis::AlphaDeg, 60.0)])
+        .unwrap();
+        let rec = evaluate(&base, &ClassifyOptions::default()).0;
+        assert_eq!(rec.outcome, Outcome::SteadySliding);
+        let s = rec.state.unwrap();
+        let p = base.params;
+        assert!((s.x_g_dot / u_inf(&p).unwrap() - 1.0).abs() < 1e-4, "{s:?}");
+        assert!(
+            (s.delta / delta_inf(&p).unwrap() - 1.0).abs() < 1e-4,
+            "{s:?}"
+        );
+        assert!(delta_inf(&p).unwrap() > 0.70);
+    }
+
+    #[test]
     fn figure_presets_are_classified_as_the_paper_describes() {
         // Fig. 5 slow (X_G'(0) = 2.1 < U_c ~ 2.30): sedimentation, a crash
         // onto Delta_c1 = (15 kappa xi / 8)^(2/7) ~ 0.6198 at T ~ 1.268.
