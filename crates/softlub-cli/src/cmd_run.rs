@@ -21,6 +21,10 @@ pub struct RunArgs {
     /// Print a JSON summary on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Draw the standard panels (Delta, X_G', Theta', m_z and deflection
+    /// diagnostics) to this .png or .svg file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 /// Integrate the model chosen in `setup`.
@@ -208,10 +212,20 @@ pub fn human(setup: &Setup, r: &Run) -> String {
 
 /// Entry point of `softlub run`.
 pub fn run(a: &RunArgs) -> Result<()> {
+    if let Some(p) = &a.plot {
+        crate::plot::Format::from_path(p)?;
+    }
     let setup = a.params.setup()?;
     let r = integrate(&setup)?;
     if let Some(path) = &a.out {
         write_atomic(path, trajectory_csv(&r).as_bytes())?;
+    }
+    if let Some(path) = &a.plot {
+        let title = match setup.preset {
+            Some(p) => format!("softlub run --preset {}", p.name()),
+            None => "softlub run".to_string(),
+        };
+        crate::plot::save(&crate::panels::standard_figure(&title, &r), path)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary(&setup, &r))?);

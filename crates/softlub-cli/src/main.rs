@@ -3,9 +3,13 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod cmd_figures;
 mod cmd_predict;
 mod cmd_run;
+mod figures;
 mod io;
+mod panels;
+mod plot;
 mod setup;
 
 /// Soft-lubrication dynamics of a cylinder near a compliant wall
@@ -23,6 +27,8 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Print every closed-form prediction of the paper for the parameters.
     Predict(cmd_predict::PredictArgs),
+    /// Regenerate the paper's Figs. 2-7 (PNG + SVG) and a report of paper vs softlub numbers.
+    Figures(cmd_figures::FiguresArgs),
 }
 
 fn main() -> ExitCode {
@@ -30,6 +36,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Run(a) => cmd_run::run(a),
         Command::Predict(a) => cmd_predict::run(a),
+        Command::Figures(a) => cmd_figures::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
