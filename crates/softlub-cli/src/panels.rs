@@ -237,3 +237,89 @@ pub fn restrict_lines(panel: &mut Panel) {
         l.orient == crate::plot::Orient::Vertical || (l.value >= lo - span && l.value <= hi + span)
     });
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plot::{panel_ranges, prepare, ref_values, render, Format};
+    use softlub::model::{Asymptotic, Rigid};
+    use softlub::solve::{run, SolveOptions};
+    use softlub::Preset;
+
+    fn preset_run(p: Preset, rigid: bool) -> Run {
+        let c = p.case();
+        let o = SolveOptions {
+            t_end: c.t_end,
+            ..SolveOptions::default()
+        };
+        if rigid {
+            run(&Rigid::new(c.params), c.initial, &o).unwrap()
+        } else {
+            run(&Asymptotic::new(c.params), c.initial, &o).unwrap()
+        }
+    }
+
+    /// Fig. 4 (soft wall) ends in a crash at Δc1: the Δ curve ends at the stop
+    /// with the marker there; the y-range is finite and bounded by the data.
+    #[test]
+    fn singular_run_ends_with_marker_at_the_stop() {
+        let r = preset_run(Preset::Fig4, false);
+        assert_eq!(r.trajectory.stop.reason.name(), "singularity");
+        let fig = standard_figure("t", &r);
+        let gap = &fig.panels[0];
+        let p = prepare(&gap.curves[0], gap.x_range, &ref_values(gap));
+        let stop = (r.trajectory.stop.t, r.trajectory.stop.state.delta);
+        assert_eq!(p.drawn.last().copied(), Some(stop));
+        assert_eq!(p.marker, Some(stop));
+        assert!(p.diverged.is_none());
+        let (_, (ylo, yhi)) = panel_ranges(gap, std::slice::from_ref(&p));
+        // Δ runs from 1 down to Δc1 = 0.6198; the padded range stays close.
+        assert!(
+            ylo > 0.55 && ylo < 0.62 && yhi > 1.0 && yhi < 1.06,
+            "{ylo} {yhi}"
+        );
+        let png = render(&fig, Format::Png).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    }
+
+    /// Fig. 6 ends at the tangential singular height with X_G′ diverging
+    /// (~1e11 at the stop): the curve leaves the band before, the value is
+    /// reported as off scale, and the panel's range stays O(1).
+    #[test]
+    fn diverging_velocity_is_cut_not_spiked() {
+        let r = preset_run(Preset::Fig6, false);
+        let last = r.trajectory.stop.state.x_g_dot;
+        assert!(last.abs() > 1e6, "{last}");
+        let fig = standard_figure("t", &r);
+        let xv = &fig.panels[1];
+        let p = prepare(&xv.curves[0], xv.x_range, &ref_values(xv));
+        assert_eq!(p.diverged.map(|d| d.1), Some(last));
+        assert!(p.marker.is_some());
+        let (_, (ylo, yhi)) = panel_ranges(xv, std::slice::from_ref(&p));
+        assert!(ylo > -20.0 && yhi < 5.0, "{ylo} {yhi}");
+    }
+
+    /// The rigid wall decays smoothly to the end time: no marker, every
+    /// sample drawn, and the SVG renders.
+    #[test]
+    fn normal_run_is_drawn_whole() {
+        let r = preset_run(Preset::Fig4Rigid, true);
+        assert_eq!(r.trajectory.stop.reason.name(), "end_time");
+        let fig = standard_figure("t", &r);
+        let gap = &fig.panels[0];
+        let p = prepare(&gap.curves[0], gap.x_range, &ref_values(gap));
+        assert_eq!(p.drawn.len(), r.trajectory.samples.len());
+        assert!(p.marker.is_none() && p.diverged.is_none());
+        let svg = String::from_utf8(render(&fig, Format::Svg).unwrap()).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("</svg>"));
+        assert!(svg.contains("Δ"));
+    }
+
+    #[test]
+    fn fmt_is_four_significant_digits() {
+        assert_eq!(fmt(0.61984924), "0.6198");
+        assert_eq!(fmt(6.366296), "6.366");
+        assert_eq!(fmt(-1.0e11), "-1.000e11");
+        assert_eq!(fmt(f64::INFINITY), "n/a");
+    }
+}
