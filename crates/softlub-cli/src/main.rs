@@ -4,8 +4,10 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod cmd_figures;
+mod cmd_forces;
 mod cmd_predict;
 mod cmd_run;
+mod cmd_units;
 mod figures;
 mod io;
 mod panels;
@@ -29,6 +31,10 @@ enum Command {
     Predict(cmd_predict::PredictArgs),
     /// Regenerate the paper's Figs. 2-7 (PNG + SVG) and a report of paper vs softlub numbers.
     Figures(cmd_figures::FiguresArgs),
+    /// SI inputs to epsilon, xi, kappa, scales, wall regime and validity checks.
+    Units(cmd_units::UnitsArgs),
+    /// Steady drags from the full thin-film equation, beside Eq. (3drag).
+    Forces(cmd_forces::ForcesArgs),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +43,8 @@ fn main() -> ExitCode {
         Command::Run(a) => cmd_run::run(a),
         Command::Predict(a) => cmd_predict::run(a),
         Command::Figures(a) => cmd_figures::run(a),
+        Command::Units(a) => cmd_units::run(a),
+        Command::Forces(a) => cmd_forces::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -79,6 +79,10 @@ pub struct ParamArgs {
     /// Number of equally spaced output samples (default 1001).
     #[arg(long)]
     pub samples: Option<usize>,
+    /// Output times instead of equally spaced samples, comma separated
+    /// (increasing, within [0, t_end]).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub times: Option<Vec<f64>>,
     /// Model: asymptotic (default), rigid, order-reduced.
     #[arg(long, value_enum)]
     pub model: Option<ModelChoice>,
@@ -106,7 +110,10 @@ pub struct Config {
     pub atol: Option<f64>,
     pub contact_floor: Option<f64>,
     pub samples: Option<usize>,
+    pub times: Option<Vec<f64>>,
     pub model: Option<ModelChoice>,
+    /// SI inputs (issue 4); replace the dimensionless parameters and initial state.
+    pub physical: Option<softlub::units::PhysicalInput>,
 }
 
 impl Config {
@@ -119,11 +126,17 @@ impl Config {
     }
 
     /// Overlay `other` on `self` (values in `other` win).
+    /// An angle given in `other` (in either unit) replaces both angle keys of `self`.
     pub fn overlay(self, o: Config) -> Config {
+        let angle_given = o.alpha.is_some() || o.alpha_deg.is_some();
         Config {
             preset: o.preset.or(self.preset),
-            alpha: o.alpha.or(self.alpha),
-            alpha_deg: o.alpha_deg.or(self.alpha_deg),
+            alpha: if angle_given { o.alpha } else { self.alpha },
+            alpha_deg: if angle_given {
+                o.alpha_deg
+            } else {
+                self.alpha_deg
+            },
             xi: o.xi.or(self.xi),
             kappa: o.kappa.or(self.kappa),
             epsilon: o.epsilon.or(self.epsilon),
@@ -138,7 +151,12 @@ impl Config {
             atol: o.atol.or(self.atol),
             contact_floor: o.contact_floor.or(self.contact_floor),
             samples: o.samples.or(self.samples),
+            times: o.times.or(self.times),
             model: o.model.or(self.model),
+            physical: match (self.physical, o.physical) {
+                (Some(a), Some(b)) => Some(a.overlay(b)),
+                (a, b) => b.or(a),
+            },
         }
     }
 }
@@ -163,7 +181,9 @@ impl From<&ParamArgs> for Config {
             atol: a.atol,
             contact_floor: a.contact_floor,
             samples: a.samples,
+            times: a.times.clone(),
             model: a.model,
+            physical: None,
         }
     }
 }
@@ -176,6 +196,8 @@ pub struct Setup {
     pub initial: InitialState,
     pub opts: SolveOptions,
     pub model: ModelChoice,
+    /// The SI conversion when the config had a `[physical]` table.
+    pub conversion: Option<softlub::units::Conversion>,
 }
 
 /// Default case when no preset is given: the Fig. 7 parameters.
@@ -191,6 +213,29 @@ impl Config {
                     Preset::ALL.map(|p| p.name()).join(", ")
                 )
             })?),
+            None => None,
+        };
+        let conversion = match &self.physical {
+            Some(ph) => {
+                let dimensionless = [
+                    ("alpha", self.alpha.is_some()),
+                    ("alpha_deg", self.alpha_deg.is_some()),
+                    ("xi", self.xi.is_some()),
+                    ("kappa", self.kappa.is_some()),
+                    ("epsilon", self.epsilon.is_some()),
+                    ("delta0", self.delta0.is_some()),
+                    ("delta_dot0", self.delta_dot0.is_some()),
+                    ("x_dot0", self.x_dot0.is_some()),
+                    ("theta_dot0", self.theta_dot0.is_some()),
+                ];
+                if let Some((k, _)) = dimensionless.iter().find(|(_, set)| *set) {
+                    bail!(
+                        "{k} is given both by the [physical] table and directly: \
+                         set it in SI units inside [physical], or drop the [physical] table"
+                    );
+                }
+                Some(softlub::units::Conversion::new(ph)?)
+            }
             None => None,
         };
         let base = preset.unwrap_or(DEFAULT_PRESET).case();
@@ -212,13 +257,19 @@ impl Config {
         if preset == Some(Preset::Fig4Rigid) && self.model.is_none() {
             model = ModelChoice::Rigid;
         }
-        let params = Params::new(
-            alpha,
-            self.xi.unwrap_or(bp.xi()),
-            self.kappa.unwrap_or(bp.kappa()),
-            self.epsilon.unwrap_or(bp.epsilon()),
-        )?;
-        let s0 = base.initial.state();
+        let params = match &conversion {
+            Some(c) => c.params(),
+            None => Params::new(
+                alpha,
+                self.xi.unwrap_or(bp.xi()),
+                self.kappa.unwrap_or(bp.kappa()),
+                self.epsilon.unwrap_or(bp.epsilon()),
+            )?,
+        };
+        let s0 = match &conversion {
+            Some(c) => c.initial().state(),
+            None => base.initial.state(),
+        };
         let initial = InitialState::new(State {
             delta: self.delta0.unwrap_or(s0.delta),
             x_g: self.x_g0.unwrap_or(s0.x_g),
@@ -233,7 +284,10 @@ impl Config {
             rtol: self.rtol.unwrap_or(d.rtol),
             atol: self.atol.unwrap_or(d.atol),
             contact_floor: self.contact_floor.unwrap_or(d.contact_floor),
-            output: Output::Uniform(self.samples.unwrap_or(1001)),
+            output: match &self.times {
+                Some(ts) => Output::Times(ts.clone()),
+                None => Output::Uniform(self.samples.unwrap_or(1001)),
+            },
             ..d
         };
         opts.validate()?;
@@ -243,6 +297,7 @@ impl Config {
             initial,
             opts,
             model,
+            conversion,
         })
     }
 }

@@ -13,4 +13,6 @@ pub mod pressure;
 
 pub use error::{Error, Result};
 pub use params::{Case, InitialState, Params, Preset, State};
+pub mod full;
 pub mod solve;
+pub mod units;

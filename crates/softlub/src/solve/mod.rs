@@ -15,7 +15,11 @@ pub use outcome::{
 };
 
 pub mod dop853;
+mod dop853_stages;
 mod dop853_tableau;
 mod run;
 
 pub use run::{run, Run, Shape, DEFLECTION_WARN};
+
+#[cfg(test)]
+mod tests;
