@@ -1,7 +1,7 @@
 //! `softlub figures`: regenerate the paper's Figs. 2–7 (PNG and SVG) and a
 //! report comparing the paper's numbers with softlub's (issue 3).
 
-use crate::figures::{build, report};
+use crate::figures::{build, full_model_extra, report};
 use crate::io::write_atomic;
 use crate::plot::{render, Format};
 use anyhow::Result;
@@ -14,11 +14,19 @@ pub struct FiguresArgs {
     /// Output folder (created if needed).
     #[arg(long, default_value = "figures")]
     pub out: PathBuf,
+    /// Leave out the full thin-film model's curves (drawn by default).
+    #[arg(long)]
+    pub no_full: bool,
 }
 
 /// Entry point of `softlub figures`.
 pub fn run(a: &FiguresArgs) -> Result<()> {
-    let figs = build(&[])?;
+    let extras = if a.no_full {
+        Vec::new()
+    } else {
+        vec![full_model_extra()?]
+    };
+    let figs = build(&extras)?;
     for f in &figs {
         for (fmt, ext) in [(Format::Png, "png"), (Format::Svg, "svg")] {
             let path = a.out.join(format!("fig{}.{ext}", f.number));

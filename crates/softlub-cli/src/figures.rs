@@ -22,15 +22,97 @@ use softlub::solve::{run, Block, Output, Run, SingularKind, SolveOptions, StopRe
 use softlub::{Params, Preset};
 
 /// Runs of another model, drawn beside softlub's curves (the hook for the
-/// full thin-film model).
+/// full thin-film model, or any other model producing [`Run`]s).
 #[derive(Debug, Clone)]
 pub struct ExtraModel {
     /// Legend name, e.g. "full thin-film model".
     pub label: String,
-    /// Colour of its curves.
-    pub color: Rgb,
+    /// Short key used in the report's row keys, e.g. `full`.
+    pub key: String,
+    /// Line style (the colour is that of the case).
+    pub stroke: Stroke,
     /// Its runs, one per preset it covers.
     pub runs: Vec<(Preset, Run)>,
+    /// Notes on its runs (failures, options), printed in the report.
+    pub notes: Vec<String>,
+}
+
+/// Colour of a case, shared by every model drawn for it.
+pub fn case_color(p: Preset) -> Rgb {
+    match p {
+        Preset::Fig3Nospin | Preset::Fig5Slow => Rgb::RED,
+        Preset::Fig4Rigid => Rgb::BLACK,
+        Preset::Fig5Fast | Preset::Fig7 => Rgb::GREEN,
+        _ => Rgb::BLUE,
+    }
+}
+
+/// Sampling times: every `fine` up to `until`, then every `coarse` to `t_end`.
+fn times2(until: f64, fine: f64, t_end: f64, coarse: f64) -> Vec<f64> {
+    let until = until.min(t_end);
+    let n = (until / fine).round().max(1.0) as usize;
+    let mut v: Vec<f64> = (0..=n).map(|i| until * i as f64 / n as f64).collect();
+    let m = ((t_end - until) / coarse).round() as usize;
+    for i in 1..=m {
+        v.push(until + (t_end - until) * i as f64 / m as f64);
+    }
+    v.dedup();
+    v
+}
+
+/// The full thin-film model (physics notes §4, `softlub::full`) on every
+/// preset the figures use, started from the quasi-static pressure (the start
+/// Eq. (tdirect) implicitly assumes), N = 401 grid nodes, half-width 40.
+///
+/// # Errors
+/// None in practice: a failing preset is left out and noted.
+pub fn full_model_extra() -> Result<ExtraModel> {
+    use softlub::full::{self, FullOptions, InitialPressure};
+    // (preset, t_end, fine sampling until, fine step, coarse step)
+    let plan = [
+        (Preset::Fig2, 100.0, 100.0, 0.1, 1.0),
+        (Preset::Fig3, 10.0, 0.5, 0.005, 0.05),
+        (Preset::Fig3Nospin, 10.0, 0.5, 0.005, 0.05),
+        (Preset::Fig4, 2.0, 2.0, 0.005, 0.1),
+        (Preset::Fig5Slow, 50.0, 8.0, 0.02, 0.5),
+        (Preset::Fig5Fast, 50.0, 8.0, 0.02, 0.5),
+        (Preset::Fig6, 10.0, 0.6, 0.002, 0.05),
+        (Preset::Fig7, 200.0, 50.0, 0.05, 1.0),
+    ];
+    let fo = FullOptions {
+        initial_pressure: InitialPressure::QuasiStatic,
+        ..FullOptions::default()
+    };
+    let mut runs = Vec::new();
+    let mut notes = vec![format!(
+        "full thin-film model: softlub::full, N = {} grid nodes, half-width L = {}, initial pressure quasi-static (tiltpres), Rodas4 at rtol 1e-6",
+        fo.n_grid, fo.half_width
+    )];
+    for (p, t_end, until, fine, coarse) in plan {
+        let c = p.case();
+        let o = SolveOptions {
+            t_end,
+            output: Output::Times(times2(until, fine, t_end, coarse)),
+            ..SolveOptions::default()
+        };
+        match full::run(&c.params, c.initial, &o, &fo) {
+            Ok(r) => runs.push((
+                p,
+                Run {
+                    trajectory: r.trajectory,
+                    shape: softlub::solve::Shape::default(),
+                },
+            )),
+            Err(e) => notes.push(format!("full model on {}: {e}", p.name())),
+        }
+    }
+    Ok(ExtraModel {
+        label: "full thin-film model".into(),
+        key: "full".into(),
+        stroke: Stroke::Wide,
+        runs,
+        notes,
+    })
 }
 
 /// A report cell: a number or a statement.
@@ -46,7 +128,7 @@ pub enum Cell {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
     /// Stable key, printed in the row as `key` (tests and scripts find rows by it).
-    pub key: &'static str,
+    pub key: String,
     /// What is compared.
     pub quantity: String,
     /// The paper's value or statement.
@@ -56,30 +138,35 @@ pub struct Row {
 }
 
 impl Row {
-    fn num(key: &'static str, q: impl Into<String>, paper: f64, ours: f64) -> Self {
+    fn num(key: impl Into<String>, q: impl Into<String>, paper: f64, ours: f64) -> Self {
         Row {
-            key,
+            key: key.into(),
             quantity: q.into(),
             paper: Cell::Num(paper),
             softlub: Cell::Num(ours),
         }
     }
-    fn ours(key: &'static str, q: impl Into<String>, paper: impl Into<String>, ours: f64) -> Self {
+    fn ours(
+        key: impl Into<String>,
+        q: impl Into<String>,
+        paper: impl Into<String>,
+        ours: f64,
+    ) -> Self {
         Row {
-            key,
+            key: key.into(),
             quantity: q.into(),
             paper: Cell::Text(paper.into()),
             softlub: Cell::Num(ours),
         }
     }
     fn text(
-        key: &'static str,
+        key: impl Into<String>,
         q: impl Into<String>,
         paper: impl Into<String>,
         ours: impl Into<String>,
     ) -> Self {
         Row {
-            key,
+            key: key.into(),
             quantity: q.into(),
             paper: Cell::Text(paper.into()),
             softlub: Cell::Text(ours.into()),
@@ -111,6 +198,26 @@ pub struct PaperFigure {
     pub figure: Figure,
     /// The report section.
     pub section: Section,
+    /// Where other models' curves go: `None` into the panels themselves;
+    /// `Some(panel)` into this extra panel instead (appended as the last
+    /// panel when there are extra curves), for figures whose comparison would
+    /// be swamped by a very different curve.
+    pub extra_panel: Option<Panel>,
+}
+
+/// Append the extra panel if other models drew into it (three columns).
+fn place_extra_panel(f: &mut PaperFigure, extras: &[ExtraModel]) {
+    let presets = figure_presets(f.number);
+    let drawn = extras
+        .iter()
+        .any(|e| e.runs.iter().any(|(p, _)| presets.contains(p)));
+    if let Some(p) = f.extra_panel.take() {
+        if drawn {
+            f.figure.panels.push(p);
+            f.figure.columns = 3;
+            f.figure.panel_size = (600, 480);
+        }
+    }
 }
 
 /// Build Figs. 2–7 with the extra models drawn beside.
@@ -122,6 +229,7 @@ pub fn build(extras: &[ExtraModel]) -> Result<Vec<PaperFigure>> {
     let mut v = vec![fig2()?, fig3()?, fig4()?, fig5()?, fig6()?, fig7()?];
     for f in &mut v {
         add_extras(f, extras);
+        place_extra_panel(f, extras);
     }
     Ok(v)
 }
@@ -150,24 +258,158 @@ fn quantity_of(y_label: &str) -> Option<fn(&softlub::solve::Sample) -> f64> {
     }
 }
 
+/// First sign change of X_G′ in the samples (linear interpolation).
+fn sampled_reversal(r: &Run) -> Option<f64> {
+    let s = &r.trajectory.samples;
+    let sign0 = s
+        .iter()
+        .map(|x| x.state.x_g_dot)
+        .find(|v| *v != 0.0)?
+        .signum();
+    s.windows(2).find_map(|w| {
+        let (a, b) = (w[0].state.x_g_dot, w[1].state.x_g_dot);
+        (a * sign0 > 0.0 && b * sign0 <= 0.0).then(|| w[0].t + (w[1].t - w[0].t) * a / (a - b))
+    })
+}
+
+/// What another model's runs say about the paper's claim of figure `n`.
+fn extra_summary(n: u8, label: &str, runs: &[&(Preset, Run)]) -> Option<String> {
+    let get = |p: Preset| runs.iter().find(|(q, _)| *q == p).map(|(_, r)| r);
+    let fin = |r: &Run| r.trajectory.stop.state;
+    match n {
+        3 => {
+            let (s, ns) = (get(Preset::Fig3)?, get(Preset::Fig3Nospin)?);
+            Some(format!(
+                "{label}: with spin the largest Δ is {} (Δ(10) = {}); without spin it is {} (Δ(10) = {}) — {}.",
+                fmt(r_max(s)),
+                fmt(fin(s).delta),
+                fmt(r_max(ns)),
+                fmt(fin(ns).delta),
+                if r_max(ns) > r_max(s) {
+                    "the lift-off comes from the slip, not the spin, as in the order-reduced model"
+                } else {
+                    "the spinning cylinder lifts more, as in the paper"
+                }
+            ))
+        }
+        5 => {
+            let (sl, fa) = (get(Preset::Fig5Slow)?, get(Preset::Fig5Fast)?);
+            let both_slide = [sl, fa]
+                .iter()
+                .all(|r| r.trajectory.stop.reason == StopReason::EndTime && fin(r).x_g_dot > 1.0);
+            Some(format!(
+                "{label}: X_G′(0) = 2.1 ends at Δ = {}, X_G′ = {}; X_G′(0) = 2.5 at Δ = {}, X_G′ = {} (T = {}){}.",
+                fmt(fin(sl).delta),
+                fmt(fin(sl).x_g_dot),
+                fmt(fin(fa).delta),
+                fmt(fin(fa).x_g_dot),
+                fmt(sl.trajectory.stop.t),
+                if both_slide {
+                    " — both slide on: no sedimentation–sliding transition between these speeds"
+                } else {
+                    ""
+                }
+            ))
+        }
+        7 => {
+            let r = get(Preset::Fig7)?;
+            let st = fin(r);
+            let (p, t) = (r.trajectory.params, r.trajectory.stop.t);
+            let (di, ui) = (delta_inf(&p)?, u_inf(&p)?);
+            Some(format!(
+                "{label}: reaches steady sliding at Δ = {} ({:+.0} % from Δ∞ = {} of Eq. ssh), X_G′ = {} ({:+.1} % from U∞ = {} of Eq. ssv) at T = {}.",
+                fmt(st.delta),
+                100.0 * (st.delta - di) / di,
+                fmt(di),
+                fmt(st.x_g_dot),
+                100.0 * (st.x_g_dot - ui) / ui,
+                fmt(ui),
+                fmt(t)
+            ))
+        }
+        _ => None,
+    }
+}
+
 fn add_extras(f: &mut PaperFigure, extras: &[ExtraModel]) {
     let presets = figure_presets(f.number);
+    let n = f.number;
     for e in extras {
-        for (preset, r) in e.runs.iter().filter(|(p, _)| presets.contains(p)) {
-            let label = format!("{} ({})", e.label, preset.name());
-            for panel in &mut f.figure.panels {
+        let mine: Vec<&(Preset, Run)> =
+            e.runs.iter().filter(|(p, _)| presets.contains(p)).collect();
+        for (preset, r) in &mine {
+            let label = if presets.len() > 1 {
+                format!("{}, {}", e.label, preset.name())
+            } else {
+                e.label.clone()
+            };
+            let diverted = f.extra_panel.as_ref().map(|p| p.y_label.clone());
+            let targets = f
+                .figure
+                .panels
+                .iter_mut()
+                .filter(|p| Some(&p.y_label) != diverted.as_ref())
+                .chain(f.extra_panel.as_mut());
+            for panel in targets {
                 if let Some(q) = quantity_of(&panel.y_label) {
                     panel.curves.push(
-                        Curve::new(label.clone(), series(r, q), e.color)
-                            .dash(Stroke::DashDot)
+                        Curve::new(label.clone(), series(r, q), case_color(*preset))
+                            .dash(e.stroke)
                             .ending(end_mark(r)),
                     );
                 }
             }
+            let st = r.trajectory.stop;
             f.section.stops.push((label.clone(), stop_sentence(r)));
             for w in &r.trajectory.warnings {
                 f.section.warnings.push((label.clone(), w.message.clone()));
             }
+            let key = |q: &str| format!("fig{n}_{}_{}_{q}", e.key, preset.name().replace('-', "_"));
+            let (pd, pu) = if n == 7 {
+                (Cell::Num(0.524), Cell::Num(1.72))
+            } else {
+                (Cell::Text("—".into()), Cell::Text("—".into()))
+            };
+            f.section.rows.push(Row {
+                key: key("delta_end"),
+                quantity: format!("{label}: Δ at T = {}", fmt(st.t)),
+                paper: pd,
+                softlub: Cell::Num(st.state.delta),
+            });
+            f.section.rows.push(Row {
+                key: key("x_dot_end"),
+                quantity: format!("{label}: X_G′ at T = {}", fmt(st.t)),
+                paper: pu,
+                softlub: Cell::Num(st.state.x_g_dot),
+            });
+            if n == 6 {
+                f.section.rows.push(Row {
+                    key: key("reversal_t"),
+                    quantity: format!("{label}: reversal time (from the samples)"),
+                    paper: Cell::Text("returns backwards".into()),
+                    softlub: match sampled_reversal(r) {
+                        Some(t) => Cell::Num(t),
+                        None => Cell::Text(format!("no reversal up to T = {}", fmt(st.t))),
+                    },
+                });
+            }
+            let line = format!(
+                "{label}: {}; at T = {}: Δ = {}, X_G′ = {}, Θ′ = {}.",
+                stop_sentence(r),
+                fmt(st.t),
+                fmt(st.state.delta),
+                fmt(st.state.x_g_dot),
+                fmt(st.state.theta_dot)
+            );
+            f.section.remarks.push(line.clone());
+            f.figure.notes.push(line);
+        }
+        if let Some(m) = extra_summary(n, &e.label, &mine) {
+            f.section.remarks.push(m.clone());
+            f.figure.notes.push(m);
+        }
+        if !mine.is_empty() {
+            f.section.remarks.extend(e.notes.iter().cloned());
         }
     }
 }
@@ -487,6 +729,19 @@ fn fig2() -> Result<PaperFigure> {
         Stroke::Dotted,
     ));
     gap.legend = Corner::LowerRight;
+    // The full model indents the wall far below Δ = 0 here: it gets its own
+    // panel so that (a) stays the paper's comparison.
+    let mut extra = Panel::new("(c) gap, other models beside", "T", "Δ");
+    extra.curves.push(
+        Curve::new("Δ (asymptotic)", series(&r, |s| s.state.delta), Rgb::BLUE).ending(end_mark(&r)),
+    );
+    extra.lines.push(RefLine::h(
+        "Δ = 0 (undeformed wall)",
+        0.0,
+        Rgb::GREY,
+        Stroke::Dotted,
+    ));
+    extra.legend = Corner::LowerRight;
     let mut xv = Panel::new("(b) tangential motion", "T", "X_G′");
     xv.curves.push(
         Curve::new(
@@ -613,6 +868,7 @@ fn fig2() -> Result<PaperFigure> {
             panel_size: PANEL,
         },
         section: sec,
+        extra_panel: Some(extra),
     })
 }
 
@@ -797,6 +1053,7 @@ fn fig3() -> Result<PaperFigure> {
             panel_size: PANEL,
         },
         section: sec,
+        extra_panel: None,
     })
 }
 
@@ -852,7 +1109,7 @@ fn fig4() -> Result<PaperFigure> {
         .dash(Stroke::Dashed),
     );
     gap.curves.extend(
-        or_curve(&or, "soft wall, order-reduced", Rgb::GREEN, |s| {
+        or_curve(&or, "soft wall, order-reduced", Rgb::BLUE, |s| {
             s.state.delta
         })
         .map(|c| c.dash(Stroke::Dotted)),
@@ -968,6 +1225,7 @@ fn fig4() -> Result<PaperFigure> {
             panel_size: PANEL,
         },
         section: sec,
+        extra_panel: None,
     })
 }
 
@@ -1110,6 +1368,7 @@ fn fig5() -> Result<PaperFigure> {
             panel_size: PANEL,
         },
         section: sec,
+        extra_panel: None,
     })
 }
 
@@ -1128,7 +1387,7 @@ fn fig6() -> Result<PaperFigure> {
         Curve::new("X_G (asymptotic)", series(&r, |s| s.state.x_g), Rgb::BLUE).ending(end_mark(&r)),
     );
     xg.curves
-        .extend(or_curve(&or, "X_G, order-reduced", Rgb::GREEN, |s| {
+        .extend(or_curve(&or, "X_G, order-reduced", Rgb::BLUE, |s| {
             s.state.x_g
         }));
     let mut xv = Panel::new("(b) tangential velocity", "T", "X_G′");
@@ -1141,7 +1400,7 @@ fn fig6() -> Result<PaperFigure> {
         .ending(end_mark(&r)),
     );
     xv.curves
-        .extend(or_curve(&or, "X_G′, order-reduced", Rgb::GREEN, |s| {
+        .extend(or_curve(&or, "X_G′, order-reduced", Rgb::BLUE, |s| {
             s.state.x_g_dot
         }));
     xv.lines
@@ -1230,6 +1489,7 @@ fn fig6() -> Result<PaperFigure> {
             panel_size: PANEL,
         },
         section: sec,
+        extra_panel: None,
     })
 }
 
@@ -1237,9 +1497,10 @@ fn fig7() -> Result<PaperFigure> {
     let preset = Preset::Fig7;
     let c = preset.case();
     let p = c.params;
-    let show = 20.0;
+    let show = 50.0;
+    let or_until = 20.0;
     let r = asym(preset, c.t_end, show, 0.005)?;
-    let (or, or_note) = tolerant(&OrderReduced::new(p), preset, show, 0.01);
+    let (or, or_note) = tolerant(&OrderReduced::new(p), preset, or_until, 0.01);
     let (di, ui) = (
         delta_inf(&p).unwrap_or(f64::NAN),
         u_inf(&p).unwrap_or(f64::NAN),
@@ -1257,10 +1518,12 @@ fn fig7() -> Result<PaperFigure> {
         )
         .ending(end_mark(&r)),
     );
-    gap.curves
-        .extend(or_curve(&or, "Δ, order-reduced", Rgb::BLUE, |s| {
-            s.state.delta
-        }));
+    gap.curves.extend(or_curve(
+        &or,
+        "Δ, order-reduced (run to T = 20)",
+        Rgb::GREEN,
+        |s| s.state.delta,
+    ));
     gap.lines.push(RefLine::h(
         format!("Δ∞ (ssh) = {}", fmt(di)),
         di,
@@ -1283,10 +1546,12 @@ fn fig7() -> Result<PaperFigure> {
         )
         .ending(end_mark(&r)),
     );
-    xv.curves
-        .extend(or_curve(&or, "X_G′, order-reduced", Rgb::BLUE, |s| {
-            s.state.x_g_dot
-        }));
+    xv.curves.extend(or_curve(
+        &or,
+        "X_G′, order-reduced (run to T = 20)",
+        Rgb::GREEN,
+        |s| s.state.x_g_dot,
+    ));
     xv.lines.push(RefLine::h(
         format!("U∞ (ssv) = {}", fmt(ui)),
         ui,
@@ -1382,6 +1647,7 @@ fn fig7() -> Result<PaperFigure> {
             panel_size: PANEL,
         },
         section: sec,
+        extra_panel: None,
     })
 }
 
@@ -1432,7 +1698,8 @@ pub fn report(figs: &[PaperFigure], command: &str) -> String {
           (`softlub run --preset figN`), Eq. (tdirect) integrated with DOP853 at rtol 1e-10, atol 1e-12. \
           \"paper\" is the number (or statement) printed in the paper; \"relative difference\" is \
           (softlub − paper)/|paper|. Rows are tagged with a `key` for scripts. \
-          Dashed curves are the order-reduced model (physics notes §4), shown where it helps.\n\n";
+          Dashed curves are the order-reduced model (physics notes §4), shown where it helps; wide translucent \
+          curves, when present, are the full thin-film model (`softlub::full`, no expansion in κ).\n\n";
     for f in figs {
         s += &format!("## Fig. {} — {}\n\n", f.number, f.name);
         s += &format!("![Fig. {}](fig{}.png)\n\n", f.number, f.number);

@@ -75,8 +75,11 @@ pub enum Stroke {
     Dashed,
     /// Short dashes (dots).
     Dotted,
-    /// Stroke-dot approximated by medium dashes with wide gaps.
+    /// Dash-dot, approximated by medium dashes with short gaps.
     DashDot,
+    /// A wide translucent solid band: tells a third model apart from the
+    /// solid and dashed ones.
+    Wide,
 }
 
 /// Marker drawn at the end of a curve that stopped at a singularity.
@@ -583,6 +586,7 @@ where
         draw_line(&mut chart, pts, l.dash, st, Some(&l.label))?;
     }
 
+    let mut n_marks = 0;
     for (c, p) in panel.curves.iter().zip(&prepared) {
         let st = style(c.color, c.width);
         draw_line(&mut chart, p.drawn.clone(), c.dash, st, c.label.as_deref())?;
@@ -596,7 +600,12 @@ where
                 .map_err(err)?;
             // The stop's label next to the marker, on the side with room.
             let left_half = m.0 < xlo + 0.45 * (xhi - xlo);
-            let low = m.1 < ylo + 0.2 * (yhi - ylo);
+            // Alternate sides for successive markers so their labels do not collide.
+            let mut low = m.1 < ylo + 0.2 * (yhi - ylo);
+            if n_marks % 2 == 1 && m.1 < yhi - 0.2 * (yhi - ylo) {
+                low = !low;
+            }
+            n_marks += 1;
             let (hp, dx) = if left_half {
                 (HPos::Left, 12)
             } else {
@@ -643,6 +652,15 @@ where
     Ok(())
 }
 
+/// The translucent wide version of a style.
+fn wide(st: ShapeStyle) -> ShapeStyle {
+    ShapeStyle {
+        color: st.color.mix(0.4),
+        filled: false,
+        stroke_width: 6,
+    }
+}
+
 fn short(y: f64) -> String {
     if !y.is_finite() {
         return "non-finite".into();
@@ -684,10 +702,14 @@ where
         Stroke::DashDot => chart
             .draw_series(DashedLineSeries::new(pts, 9, 5, st))
             .map_err(err)?,
+        Stroke::Wide => chart
+            .draw_series(LineSeries::new(pts, wide(st)))
+            .map_err(err)?,
     };
     if let Some(l) = label {
         let legend_st = st;
         anno.label(l).legend(move |(x, y)| match dash {
+            Stroke::Wide => PathElement::new(vec![(x, y), (x + 22, y)], wide(legend_st)),
             Stroke::Solid => PathElement::new(vec![(x, y), (x + 22, y)], legend_st),
             // A legend sample of a dashed line: two short strokes.
             _ => PathElement::new(vec![(x, y), (x + 8, y)], legend_st),

@@ -158,6 +158,33 @@ fn figures_writes_twelve_images_and_a_report_with_the_paper_numbers() {
     assert!(r.contains(&format!("softlub {}", env!("CARGO_PKG_VERSION"))));
     assert!(r.contains("softlub figures --out"));
     assert!(!r.contains("NaN") && !r.contains("inf ") && !r.contains("n/a |"));
+
+    // The full thin-film model is drawn beside (hook `ExtraModel`), with its
+    // own rows; in Fig. 2 it gets a third panel.
+    assert!(value(&r, "fig7_full_fig7_x_dot_end") > 0.0);
+    assert!(section(&r, 7).contains("full thin-film model: reaches steady sliding"));
+    let (w2, _) = png_size(&std::fs::read(out.join("fig2.png")).unwrap());
+    assert_eq!(w2, 1800);
+}
+
+#[test]
+fn figures_no_full_leaves_the_full_model_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let st = Command::new(BIN)
+        .args(["figures", "--no-full", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let r = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(!r.contains("full thin-film model:"));
+    assert!(r.contains("softlub figures --no-full --out"));
+    let (w2, _) = png_size(&std::fs::read(dir.path().join("fig2.png")).unwrap());
+    assert_eq!(w2, 1440);
 }
 
 #[test]
