@@ -1574,14 +1574,14 @@ fn fig7() -> Result<PaperFigure> {
             ),
             Row::num(
                 "fig7_delta_end",
-                "Δ at the end of the asymptotic run vs Δ∞",
-                di,
+                "Δ at the end of the asymptotic run vs the paper's Δ∞",
+                0.524,
                 fin.delta,
             ),
             Row::num(
                 "fig7_x_dot_end",
-                "X_G′ at the end of the asymptotic run vs U∞",
-                ui,
+                "X_G′ at the end of the asymptotic run vs the paper's U∞",
+                1.72,
                 fin.x_g_dot,
             ),
             Row::ours("fig7_stop_t", "time of the stop", "(no stop)", stop_t(&r)),
@@ -1657,6 +1657,9 @@ fn fig7() -> Result<PaperFigure> {
 pub fn num6(x: f64) -> String {
     if !x.is_finite() {
         return "n/a".into();
+    }
+    if x.fract() == 0.0 && x.abs() < 1e6 {
+        return format!("{x:.0}");
     }
     if x == 0.0 {
         return "0".into();
@@ -1745,6 +1748,7 @@ mod tests {
         assert_eq!(num6(2.2998), "2.29980");
         assert_eq!(num6(f64::NAN), "n/a");
         assert_eq!(num6(123456.7), "123457");
+        assert_eq!(num6(43.0), "43");
     }
 
     /// Envelope fit recovers the decay time of a synthetic damped cosine.
