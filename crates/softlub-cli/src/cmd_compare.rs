@@ -29,7 +29,12 @@ pub const MODELS: [ModelChoice; 3] = [
 pub fn run_all(setup: &Setup) -> Result<Vec<Run>> {
     MODELS
         .iter()
-        .map(|&m| integrate(&Setup { model: m, ..setup.clone() }))
+        .map(|&m| {
+            integrate(&Setup {
+                model: m,
+                ..setup.clone()
+            })
+        })
         .collect()
 }
 
@@ -88,7 +93,10 @@ pub fn run(a: &CompareArgs) -> Result<()> {
     }
     println!(
         "softlub compare{}: alpha = {:.4}, xi = {}, kappa = {}, epsilon = {}",
-        setup.preset.map(|p| format!(" --preset {}", p.name())).unwrap_or_default(),
+        setup
+            .preset
+            .map(|p| format!(" --preset {}", p.name()))
+            .unwrap_or_default(),
         setup.params.alpha(),
         setup.params.xi(),
         setup.params.kappa(),

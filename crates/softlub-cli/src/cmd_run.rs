@@ -172,6 +172,9 @@ pub fn summary(setup: &Setup, r: &Run) -> Value {
     if let StopReason::LubricationLost { threshold } = t.stop.reason {
         stop["threshold"] = jnum(threshold);
     }
+    if let StopReason::BlowUp { speed } = t.stop.reason {
+        stop["speed"] = jnum(speed);
+    }
     let opt = |x: Option<f64>| x.map(jnum).unwrap_or(Value::Null);
     let mut out = json!({
         "softlub_version": env!("CARGO_PKG_VERSION"),
@@ -281,6 +284,9 @@ pub fn human(setup: &Setup, r: &Run) -> String {
         StopReason::LubricationLost { threshold } => {
             format!("lubrication lost: Delta > 1/epsilon = {threshold}")
         }
+        StopReason::BlowUp { speed } => format!(
+            "blow-up: the velocities diverge in finite time (|speed| = {speed:.3e}) away from any singular height"
+        ),
     };
     s += &format!("  stopped at T = {:.10}: {why}\n", t.stop.t);
     s += &format!(

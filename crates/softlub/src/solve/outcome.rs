@@ -79,16 +79,25 @@ pub enum StopReason {
         /// The threshold `1/epsilon`.
         threshold: f64,
     },
+    /// The velocities diverged in finite time away from every singular
+    /// height and from the floor: a run-away of the model's own nonlinear
+    /// terms (e.g. the `-21 kappa xi Delta'^2 / (4 Delta^(9/2))` term of the
+    /// order-reduced model), far outside its validity.
+    BlowUp {
+        /// Largest `|velocity|` component at the stop.
+        speed: f64,
+    },
 }
 
 impl StopReason {
-    /// `end_time`, `singularity`, `contact` or `lubrication_lost`.
+    /// `end_time`, `singularity`, `contact`, `lubrication_lost` or `blow_up`.
     pub fn name(&self) -> &'static str {
         match self {
             StopReason::EndTime => "end_time",
             StopReason::Singularity { .. } => "singularity",
             StopReason::Contact { .. } => "contact",
             StopReason::LubricationLost { .. } => "lubrication_lost",
+            StopReason::BlowUp { .. } => "blow_up",
         }
     }
 }

@@ -219,6 +219,9 @@ pub fn run<M: Model + ?Sized>(
                 };
                 return finish(samples, stop, rec, ode.counters());
             }
+            if matches!(e, Error::StepSizeTooSmall { .. }) {
+                return finish(samples, blow_up_stop(t, &y), rec, ode.counters());
+            }
             return Err(e);
         }
         let (t, y) = (ode.t(), *ode.y());
@@ -264,6 +267,11 @@ pub fn run<M: Model + ?Sized>(
         }
         let dist = y[0] - floor;
         let dt = time_to_barrier(dist, -y[3], -f[3]);
+        if dt < opts.arrival_tol && dist > BLOW_UP_MIN_GAP {
+            // "Arriving" at the floor within arrival_tol from a finite
+            // distance means a diverging velocity, not a contact.
+            return finish(samples, blow_up_stop(t, &y), rec, ode.counters());
+        }
         if dt < opts.arrival_tol || dist < contact_tol {
             let stop = Stop {
                 t: t + dt.min(opts.arrival_tol),
@@ -280,6 +288,19 @@ pub fn run<M: Model + ?Sized>(
             };
             return finish(samples, stop, rec, ode.counters());
         }
+    }
+}
+
+/// A predicted arrival at the floor from farther than this is a blow-up.
+const BLOW_UP_MIN_GAP: f64 = 1e-6;
+
+fn blow_up_stop(t: f64, y: &[f64; 6]) -> Stop {
+    Stop {
+        t,
+        reason: StopReason::BlowUp {
+            speed: y[3].abs().max(y[4].abs()).max(y[5].abs()),
+        },
+        state: State::from_array(y),
     }
 }
 

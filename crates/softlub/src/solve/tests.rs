@@ -403,3 +403,28 @@ fn fig7_terminal_state_is_a_saddle() {
         "growth {rate} vs l+ {lplus}"
     );
 }
+
+/// A run-away of the model itself (not a det M zero, not contact) is a stop
+/// of its own: Fig. 4 with the order-reduced model, whose
+/// -21 kappa xi Delta'^2 / (4 Delta^(9/2)) term makes |Delta'| diverge at
+/// T ≈ 1.0703 with Delta ≈ 0.24 (DOP853 and RADAU5 agree on the time).
+#[test]
+fn order_reduced_runaway_is_a_blow_up_stop() {
+    let c = Preset::Fig4.case();
+    let r = run(
+        &crate::model::OrderReduced::new(c.params),
+        c.initial,
+        &opts(c.t_end),
+    )
+    .unwrap();
+    let StopReason::BlowUp { speed } = r.trajectory.stop.reason else {
+        panic!("{:?}", r.trajectory.stop)
+    };
+    assert!(speed > 1e6 && speed.is_finite());
+    assert!(
+        (r.trajectory.stop.t - 1.0703).abs() < 1e-3,
+        "{}",
+        r.trajectory.stop.t
+    );
+    assert!(r.trajectory.stop.state.delta > 0.2);
+}
