@@ -1206,6 +1206,12 @@ fn fig4() -> Result<PaperFigure> {
             fmt(rr.trajectory.stop.state.delta)
         ),
     ];
+    if let (Some(o), None) = (&or, &or_note) {
+        notes.push(format!(
+            "Order-reduced model (dotted): {}.",
+            stop_sentence(o)
+        ));
+    }
     if let Some(n) = or_note {
         notes.push(format!("Order-reduced model (dotted): {n}."));
         sec.remarks.push(format!("Order-reduced model: {n}."));

@@ -49,6 +49,12 @@ pub fn stop_sentence(run: &Run) -> String {
             fmt(threshold),
             fmt(st.t)
         ),
+        StopReason::BlowUp { speed } => format!(
+            "blow-up (velocities diverging in finite time, |velocity| = {}) at T = {}, Δ = {}",
+            fmt(speed),
+            fmt(st.t),
+            fmt(st.state.delta)
+        ),
     }
 }
 
@@ -72,6 +78,7 @@ pub fn end_mark(run: &Run) -> Option<EndMark> {
         ),
         StopReason::Contact { .. } => format!("contact T = {}", fmt(st.t)),
         StopReason::LubricationLost { .. } => format!("lubrication lost T = {}", fmt(st.t)),
+        StopReason::BlowUp { .. } => format!("blow-up T = {}", fmt(st.t)),
     };
     Some(EndMark { label })
 }

@@ -447,9 +447,13 @@ fn sane((a, b): (f64, f64)) -> (f64, f64) {
     if !a.is_finite() || !b.is_finite() || a > b {
         return (0.0, 1.0);
     }
-    if b - a <= 1e-12 * a.abs().max(b.abs()).max(1e-300) {
-        let h = if a == 0.0 { 1.0 } else { 0.1 * a.abs() };
-        return (a - h, b + h);
+    // Degenerate also when the values are round-off around 0 (e.g. X_G of a
+    // purely normal motion, ~1e-18).
+    let m = a.abs().max(b.abs());
+    if b - a <= 1e-12 * m || b - a < 1e-14 {
+        let mid = 0.5 * (a + b);
+        let h = if m < 1e-9 { 1.0 } else { 0.1 * m };
+        return (mid - h, mid + h);
     }
     (a, b)
 }
@@ -795,6 +799,8 @@ mod tests {
     #[test]
     fn degenerate_ranges_are_widened() {
         assert_eq!(sane((0.0, 0.0)), (-1.0, 1.0));
+        let (a, b) = sane((-3e-19, 5e-19));
+        assert!(a < -0.5 && b > 0.5, "{a} {b}");
         assert_eq!(sane((f64::NAN, 1.0)), (0.0, 1.0));
         let (a, b) = sane((2.0, 2.0));
         assert!(a < 2.0 && b > 2.0);

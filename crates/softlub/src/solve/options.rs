@@ -13,6 +13,20 @@ pub enum Output {
     EndsOnly,
 }
 
+/// Which integrator a run uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// The explicit DOP853 throughout (efficient while the problem is not stiff).
+    Dop853,
+    /// The implicit RADAU5 throughout (for stiff problems).
+    Radau5,
+    /// DOP853, switching once to RADAU5 when Hairer's stiffness test fires
+    /// (`h |lambda| > 4` in 15 recent accepted steps, see
+    /// [`crate::solve::auto`]). The default.
+    #[default]
+    Auto,
+}
+
 /// Options of a run. Every field has a documented default ([`SolveOptions::default`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolveOptions {
@@ -36,6 +50,8 @@ pub struct SolveOptions {
     pub singular_rtol: f64,
     /// Maximum number of accepted steps. Default 2 x 10^6.
     pub max_steps: usize,
+    /// Integrator. Default [`Method::Auto`].
+    pub method: Method,
 }
 
 impl Default for SolveOptions {
@@ -49,6 +65,7 @@ impl Default for SolveOptions {
             arrival_tol: 1e-10,
             singular_rtol: 1e-11,
             max_steps: 2_000_000,
+            method: Method::Auto,
         }
     }
 }

@@ -1,7 +1,8 @@
-//! The run driver: integrates a [`Model`] with [`Dop853`], samples the
+//! The run driver: integrates a [`Model`] with the integrator chosen by
+//! [`SolveOptions::method`] (see [`super::auto`]), samples the
 //! output, watches the terminal events and classifies the stop.
 
-use super::dop853::Dop853;
+use super::auto::AutoStepper;
 use super::options::{Output, SolveOptions};
 use super::outcome::{
     Block, Diagnostics, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning,
@@ -31,6 +32,38 @@ pub struct Shape {
     pub delta_max: f64,
     /// First time `X_G'` changed sign (a reversal), if it did.
     pub reversal_t: Option<f64>,
+}
+
+impl Shape {
+    /// The shape seen through the samples of a trajectory only (for solvers
+    /// that do not track it step by step, e.g. the full model); the reversal
+    /// time is interpolated linearly between samples.
+    pub fn from_samples(samples: &[Sample]) -> Self {
+        let mut sh = Shape {
+            delta_min: f64::INFINITY,
+            delta_max: f64::NEG_INFINITY,
+            ..Shape::default()
+        };
+        let mut prev_sign = 0.0;
+        let x0 = samples.first().map(|s| s.state.x_g_dot).unwrap_or(0.0);
+        for (i, s) in samples.iter().enumerate() {
+            sh.delta_min = sh.delta_min.min(s.state.delta);
+            sh.delta_max = sh.delta_max.max(s.state.delta);
+            let sg = s.state.delta_dot.signum();
+            if s.state.delta_dot != 0.0 {
+                if prev_sign != 0.0 && sg != prev_sign {
+                    sh.delta_extrema += 1;
+                }
+                prev_sign = sg;
+            }
+            if sh.reversal_t.is_none() && i > 0 && x0 != 0.0 && s.state.x_g_dot * x0 < 0.0 {
+                let a = &samples[i - 1];
+                let (va, vb) = (a.state.x_g_dot, s.state.x_g_dot);
+                sh.reversal_t = Some(a.t + (s.t - a.t) * va / (va - vb));
+            }
+        }
+        sh
+    }
 }
 
 /// A trajectory together with its shape summary.
@@ -130,7 +163,7 @@ pub fn run<M: Model + ?Sized>(
                         steps: counters.steps,
                         rejected: counters.rejected,
                         rhs_evals: counters.rhs_evals,
-                        jac_evals: 0,
+                        jac_evals: counters.jac_evals,
                     },
                 },
                 shape: rec.shape,
@@ -153,12 +186,12 @@ pub fn run<M: Model + ?Sized>(
         model.derivative(y, dy);
         true
     };
-    let mut ode = Dop853::new(&mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
+    let mut ode = AutoStepper::new(opts.method, &mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
     rec.observe(0.0, &y0);
     let contact_tol = (floor * opts.singular_rtol).max(1e-12);
 
     loop {
-        if ode.counters.steps >= opts.max_steps {
+        if ode.counters().steps >= opts.max_steps {
             return Err(Error::TooManySteps {
                 t: ode.t(),
                 max_steps: opts.max_steps,
@@ -176,7 +209,7 @@ pub fn run<M: Model + ?Sized>(
                 .iter()
                 .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < SINGULAR_COLLAPSE_RTOL)
             {
-                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
+                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters());
             }
             if y[0] - floor < 1e-6 * floor.max(1e-3) {
                 let stop = Stop {
@@ -184,7 +217,10 @@ pub fn run<M: Model + ?Sized>(
                     reason: StopReason::Contact { floor },
                     state: State::from_array(&y),
                 };
-                return finish(samples, stop, rec, ode.counters);
+                return finish(samples, stop, rec, ode.counters());
+            }
+            if matches!(e, Error::StepSizeTooSmall { .. }) {
+                return finish(samples, blow_up_stop(t, &y), rec, ode.counters());
             }
             return Err(e);
         }
@@ -203,7 +239,7 @@ pub fn run<M: Model + ?Sized>(
                 reason: StopReason::LubricationLost { threshold: lub },
                 state: State::from_array(&yc),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
         let needs_dense = (next < times.len() && times[next] <= t) || rec.reversal_pending(&y);
         if needs_dense {
@@ -226,18 +262,23 @@ pub fn run<M: Model + ?Sized>(
             let dt = time_to_barrier(dist, -side * y[3], -side * f[3]);
             if dt < opts.arrival_tol || dist / s.height < opts.singular_rtol {
                 let stop = singular_stop(model, t + dt.min(opts.arrival_tol), &y, s);
-                return finish(samples, stop, rec, ode.counters);
+                return finish(samples, stop, rec, ode.counters());
             }
         }
         let dist = y[0] - floor;
         let dt = time_to_barrier(dist, -y[3], -f[3]);
+        if dt < opts.arrival_tol && dist > BLOW_UP_MIN_GAP {
+            // "Arriving" at the floor within arrival_tol from a finite
+            // distance means a diverging velocity, not a contact.
+            return finish(samples, blow_up_stop(t, &y), rec, ode.counters());
+        }
         if dt < opts.arrival_tol || dist < contact_tol {
             let stop = Stop {
                 t: t + dt.min(opts.arrival_tol),
                 reason: StopReason::Contact { floor },
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
         if t >= opts.t_end {
             let stop = Stop {
@@ -245,8 +286,21 @@ pub fn run<M: Model + ?Sized>(
                 reason: StopReason::EndTime,
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
+    }
+}
+
+/// A predicted arrival at the floor from farther than this is a blow-up.
+const BLOW_UP_MIN_GAP: f64 = 1e-6;
+
+fn blow_up_stop(t: f64, y: &[f64; 6]) -> Stop {
+    Stop {
+        t,
+        reason: StopReason::BlowUp {
+            speed: y[3].abs().max(y[4].abs()).max(y[5].abs()),
+        },
+        state: State::from_array(y),
     }
 }
 
