@@ -273,7 +273,7 @@ fn sampled_reversal(r: &Run) -> Option<f64> {
 }
 
 /// What another model's runs say about the paper's claim of figure `n`.
-fn extra_summary(n: u8, label: &str, runs: &[&(Preset, Run)]) -> Option<String> {
+fn extra_summary(n: u8, label: &str, runs: &[&(Preset, Run)], sec: &Section) -> Option<String> {
     let get = |p: Preset| runs.iter().find(|(q, _)| *q == p).map(|(_, r)| r);
     let fin = |r: &Run| r.trajectory.stop.state;
     match n {
@@ -290,6 +290,26 @@ fn extra_summary(n: u8, label: &str, runs: &[&(Preset, Run)]) -> Option<String> 
                 } else {
                     "the spinning cylinder lifts more, as in the paper"
                 }
+            ))
+        }
+        4 => {
+            let r = get(Preset::Fig4)?;
+            let ends = r.trajectory.stop.reason == StopReason::EndTime;
+            let rigid = sec
+                .rows
+                .iter()
+                .find(|w| w.key == "fig4_rigid_delta_end")
+                .and_then(|w| match w.softlub {
+                    Cell::Num(x) => Some(x),
+                    Cell::Text(_) => None,
+                })?;
+            Some(format!(
+                "{label}: {} — Δ({}) = {}, below the rigid wall's {}: sedimentation is enhanced, {}.",
+                stop_sentence(r),
+                fmt(r.trajectory.stop.t),
+                fmt(fin(r).delta),
+                fmt(rigid),
+                if ends { "smoothly, without the m_z = 0 crash" } else { "and the run stops early" }
             ))
         }
         5 => {
@@ -404,7 +424,7 @@ fn add_extras(f: &mut PaperFigure, extras: &[ExtraModel]) {
             f.section.remarks.push(line.clone());
             f.figure.notes.push(line);
         }
-        if let Some(m) = extra_summary(n, &e.label, &mine) {
+        if let Some(m) = extra_summary(n, &e.label, &mine, &f.section) {
             f.section.remarks.push(m.clone());
             f.figure.notes.push(m);
         }
