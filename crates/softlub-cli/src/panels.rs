@@ -198,7 +198,7 @@ pub fn standard_figure(title: &str, run: &Run) -> Figure {
     );
     dg.lines
         .push(RefLine::h("0", 0.0, Rgb::GREY, Stroke::Dotted));
-    dg.legend = Corner::LowerRight;
+    dg.legend = Corner::UpperRight;
 
     let mut notes = vec![format!("Stop: {}.", stop_sentence(run))];
     for w in &t.warnings {

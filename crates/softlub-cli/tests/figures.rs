@@ -25,6 +25,7 @@ fn check_svg(path: &Path) {
     );
     assert!(s.trim_end().ends_with("</svg>"), "{}", path.display());
     assert!(s.len() > 20_000, "{} is {} bytes", path.display(), s.len());
+    assert!(!s.contains("NaN"), "{}", path.display());
     // Text is real text with the paper's symbols.
     assert!(s.contains("<text") && s.contains("T"), "{}", path.display());
 }
