@@ -23,6 +23,18 @@ pub enum ModelChoice {
     Full,
 }
 
+/// Integrator of the ODE models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MethodChoice {
+    /// DOP853, switching to RADAU5 when the run turns stiff (default).
+    Auto,
+    /// Explicit DOP853 throughout.
+    Dop853,
+    /// Implicit RADAU5 throughout.
+    Radau5,
+}
+
 /// Initial pressure of the full model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -98,6 +110,9 @@ pub struct ParamArgs {
     /// Model: asymptotic (default), rigid, order-reduced, full.
     #[arg(long, value_enum)]
     pub model: Option<ModelChoice>,
+    /// Integrator: auto (default), dop853, radau5.
+    #[arg(long, value_enum)]
+    pub method: Option<MethodChoice>,
     /// Full model: grid nodes (default 401).
     #[arg(long)]
     pub n_grid: Option<usize>,
@@ -133,6 +148,7 @@ pub struct Config {
     pub samples: Option<usize>,
     pub times: Option<Vec<f64>>,
     pub model: Option<ModelChoice>,
+    pub method: Option<MethodChoice>,
     pub n_grid: Option<usize>,
     pub half_width: Option<f64>,
     pub initial_pressure: Option<InitialPressureChoice>,
@@ -177,6 +193,7 @@ impl Config {
             samples: o.samples.or(self.samples),
             times: o.times.or(self.times),
             model: o.model.or(self.model),
+            method: o.method.or(self.method),
             n_grid: o.n_grid.or(self.n_grid),
             half_width: o.half_width.or(self.half_width),
             initial_pressure: o.initial_pressure.or(self.initial_pressure),
@@ -210,6 +227,7 @@ impl From<&ParamArgs> for Config {
             samples: a.samples,
             times: a.times.clone(),
             model: a.model,
+            method: a.method,
             n_grid: a.n_grid,
             half_width: a.half_width,
             initial_pressure: a.initial_pressure,
@@ -316,6 +334,11 @@ impl Config {
             rtol: self.rtol.unwrap_or(d.rtol),
             atol: self.atol.unwrap_or(d.atol),
             contact_floor: self.contact_floor.unwrap_or(d.contact_floor),
+            method: match self.method {
+                Some(MethodChoice::Dop853) => softlub::solve::Method::Dop853,
+                Some(MethodChoice::Radau5) => softlub::solve::Method::Radau5,
+                Some(MethodChoice::Auto) | None => softlub::solve::Method::Auto,
+            },
             output: match &self.times {
                 Some(ts) => Output::Times(ts.clone()),
                 None => Output::Uniform(self.samples.unwrap_or(1001)),

@@ -190,6 +190,7 @@ pub fn run<M: Model + ?Sized>(
     rec.observe(0.0, &y0);
     let contact_tol = (floor * opts.singular_rtol).max(1e-12);
 
+    let approach_fraction = (2.0 * opts.rtol.powf(0.125)).clamp(0.05, 0.3);
     loop {
         if ode.counters().steps >= opts.max_steps {
             return Err(Error::TooManySteps {
@@ -197,7 +198,7 @@ pub fn run<M: Model + ?Sized>(
                 max_steps: opts.max_steps,
             });
         }
-        let h_max = approach_limit(&sides, floor, ode.y(), ode.f());
+        let h_max = approach_limit(&sides, floor, ode.y(), ode.f(), approach_fraction);
         if let Err(e) = ode.step(&mut rhs, opts.t_end, h_max) {
             // A step-size collapse next to a singular height or the floor is
             // that event: either reached to round-off, or a finite-time
@@ -308,7 +309,18 @@ fn blow_up_stop(t: f64, y: &[f64; 6]) -> Stop {
 /// (singular height or floor): a fifth of the predicted time to reach it from the
 /// current gap, velocity and acceleration. Approaching a barrier, steps then
 /// shrink geometrically instead of being refused stage by stage.
-fn approach_limit(sides: &[(SingularHeight, f64)], floor: f64, y: &[f64; 6], f: &[f64; 6]) -> f64 {
+///
+/// The fraction, `2 rtol^(1/8)` clamped to [0.05, 0.3], is about the step
+/// fraction DOP853's error control itself accepts on the way into a
+/// singular height (the velocity's derivatives grow like inverse powers of
+/// the remaining time); measured best at rtol 1e-8 (0.2) and 1e-10 (0.1).
+fn approach_limit(
+    sides: &[(SingularHeight, f64)],
+    floor: f64,
+    y: &[f64; 6],
+    f: &[f64; 6],
+    fraction: f64,
+) -> f64 {
     let mut t = time_to_barrier(y[0] - floor, -y[3], -f[3]);
     for (s, side) in sides {
         t = t.min(time_to_barrier(
@@ -317,11 +329,8 @@ fn approach_limit(sides: &[(SingularHeight, f64)], floor: f64, y: &[f64; 6], f: 
             -side * f[3],
         ));
     }
-    APPROACH_FRACTION * t
+    fraction * t
 }
-
-/// Fraction of the predicted time to the nearest barrier a step may take.
-const APPROACH_FRACTION: f64 = 0.2;
 
 /// Predicted time to cover `dist > 0` at speed `v` and acceleration `a`
 /// towards the barrier (infinite if not approaching).
