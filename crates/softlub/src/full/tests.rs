@@ -540,3 +540,40 @@ fn events_are_located() {
         .iter()
         .any(|w| w.code == "large_deflection"));
 }
+
+/// Physics notes §4: starting from an undeformed wall (`P = 0`) instead of the
+/// quasi-static pressure adds an O(kappa) initial layer (the pressure builds up
+/// over a time O(kappa), and the missing drag impulse is O(kappa)): the
+/// difference between the two starts halves when kappa halves.
+#[test]
+fn zero_initial_pressure_adds_an_order_kappa_layer() {
+    let s = State {
+        delta: 1.0,
+        x_g_dot: 1.0,
+        theta_dot: 0.5,
+        delta_dot: -0.3,
+        ..State::default()
+    };
+    let p0 = Params::new(FRAC_PI_4, 1.0, 0.0, 0.1).unwrap();
+    let mut diffs = Vec::new();
+    for kappa in [0.01, 0.005] {
+        let p = p0.with_kappa(kappa).unwrap();
+        let a = full_end(&p, s, 1.0, 201, InitialPressure::Zero)
+            .trajectory
+            .stop
+            .state;
+        let b = full_end(&p, s, 1.0, 201, InitialPressure::QuasiStatic)
+            .trajectory
+            .stop
+            .state;
+        diffs.push([(a.delta - b.delta).abs(), (a.theta_dot - b.theta_dot).abs()]);
+    }
+    for i in 0..2 {
+        let ratio = diffs[0][i] / diffs[1][i];
+        eprintln!(
+            "zero vs quasi-static start, component {i}: {:.3e} {:.3e}, ratio {ratio:.3}",
+            diffs[0][i], diffs[1][i]
+        );
+        assert!((ratio - 2.0).abs() < 0.2, "ratio {ratio}");
+    }
+}
