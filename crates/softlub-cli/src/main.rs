@@ -6,6 +6,7 @@ use std::process::ExitCode;
 mod cmd_forces;
 mod cmd_predict;
 mod cmd_run;
+mod cmd_units;
 mod io;
 mod setup;
 
@@ -24,6 +25,8 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Print every closed-form prediction of the paper for the parameters.
     Predict(cmd_predict::PredictArgs),
+    /// SI inputs to epsilon, xi, kappa, scales, wall regime and validity checks.
+    Units(cmd_units::UnitsArgs),
     /// Steady drags from the full thin-film equation, beside Eq. (3drag).
     Forces(cmd_forces::ForcesArgs),
 }
@@ -33,6 +36,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Run(a) => cmd_run::run(a),
         Command::Predict(a) => cmd_predict::run(a),
+        Command::Units(a) => cmd_units::run(a),
         Command::Forces(a) => cmd_forces::run(a),
     };
     match result {

@@ -15,3 +15,4 @@ pub use error::{Error, Result};
 pub use params::{Case, InitialState, Params, Preset, State};
 pub mod full;
 pub mod solve;
+pub mod units;
