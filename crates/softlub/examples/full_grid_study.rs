@@ -4,7 +4,7 @@
 //! `cargo run --release -p softlub --example full_grid_study`
 
 use softlub::full::{self, FullOptions, InitialPressure};
-use softlub::model::Asymptotic;
+use softlub::model::{Asymptotic, OrderReduced};
 use softlub::solve::{self, Output, SolveOptions};
 use softlub::Preset;
 use std::time::Instant;
@@ -89,6 +89,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             at.stop.state.x_g_dot,
             at.stop.state.theta_dot
         );
+        match solve::run(&OrderReduced::new(c.params), c.initial, &opts) {
+            Ok(o) => {
+                let ot = &o.trajectory;
+                println!(
+                    "{:<12} order-red.: stop {:<16} T = {:>8.4} Delta = {:>9.5} X_G' = {:>8.4} Theta' = {:>8.4}",
+                    p.name(),
+                    ot.stop.reason.name(),
+                    ot.stop.t,
+                    ot.stop.state.delta,
+                    ot.stop.state.x_g_dot,
+                    ot.stop.state.theta_dot
+                );
+            }
+            Err(e) => println!("{:<12} order-red.: error: {e}", p.name()),
+        }
         for ip in [InitialPressure::Zero, InitialPressure::QuasiStatic] {
             let fo = FullOptions {
                 initial_pressure: ip,
