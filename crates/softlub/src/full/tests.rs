@@ -577,3 +577,28 @@ fn zero_initial_pressure_adds_an_order_kappa_layer() {
         assert!((ratio - 2.0).abs() < 0.2, "ratio {ratio}");
     }
 }
+
+/// Exact similarity of the steady problem (and of its discretisation): with
+/// `Theta' = 0` the pressure is `P = W p(s; kappa W)` with `W = -X_G'`, so
+/// the drags at `(U, kappa)` are `U / U'` times those at `(U', kappa U / U')`.
+/// Checks the kappa-dependence of the nonlinear solve far from the
+/// perturbative regime (deflection ratio 6).
+#[test]
+fn steady_similarity_in_kappa_times_speed() {
+    let g = grid(401, 40.0);
+    let a = steady_forces(0.7, 1000.0, 0.0, 0.1, 0.1, &g).unwrap();
+    let b = steady_forces(0.7, 10.0, 0.0, 10.0, 0.1, &g).unwrap();
+    assert!(a.deflection_ratio > 1.0);
+    for (x, y) in [
+        (a.full.d_perp, b.full.d_perp),
+        (a.full.d_p_par, b.full.d_p_par),
+        (a.full.d_sigma_par, b.full.d_sigma_par),
+    ] {
+        assert!((x - 100.0 * y).abs() < 1e-9 * x.abs(), "{x} vs 100 x {y}");
+    }
+    // rolling without sliding (W = 0): no pressure, pure Couette shear (zerosig)
+    let c = steady_forces(0.7, 3.0, 3.0, 0.5, 0.1, &g).unwrap();
+    assert_eq!(c.full.d_perp, 0.0);
+    let exact = -PI * (0.2f64).sqrt() * 3.0 / 0.7f64.sqrt();
+    assert!((c.full.d_sigma_par - exact).abs() < 1e-4 * exact.abs());
+}

@@ -460,25 +460,25 @@ mod tests {
     use super::*;
     use crate::full::grid::GridOptions;
 
-    /// The assembled arrowhead Jacobian equals a dense central-difference
-    /// Jacobian of the whole right-hand side (so the sparsity pattern is right).
-    #[test]
-    fn jacobian_matches_finite_differences() {
+    /// Largest relative difference between the assembled arrowhead Jacobian
+    /// and a dense central-difference Jacobian of the whole right-hand side.
+    fn jacobian_error(kappa: f64, y: [f64; 6], amp: f64, bump: f64) -> f64 {
         let grid = Grid::new(&GridOptions {
             n_grid: 21,
             half_width: 10.0,
             core_width: 1.0,
         })
         .unwrap();
-        let params = Params::new(0.5, 0.7, 0.3, 0.1).unwrap();
+        let params = Params::new(0.5, 0.7, kappa, 0.1).unwrap();
         let film = Film::new(grid, &params);
         let n = film.n();
         let mut z = vec![0.0; n + K];
         for i in 0..n {
             let s = film.grid.s[i + 1];
-            z[i] = 0.8 * s / (1.0 + s * s).powi(2) + 0.1 / (1.0 + s * s);
+            z[i] = amp * (0.8 * s / (1.0 + s * s).powi(2) + 0.1 / (1.0 + s * s))
+                + bump / (1.0 + s * s).powi(2);
         }
-        z[n..n + 7].copy_from_slice(&[0.8, 0.3, 0.1, -0.4, 1.5, 0.7, 0.0]);
+        z[n..n + 6].copy_from_slice(&y);
         let mut jac = Jac::zeros(n);
         let mut work = JacWork::new(&film);
         assert!(film.jacobian(&z, &mut jac, &mut work));
@@ -500,6 +500,34 @@ mod tests {
                 worst = worst.max((fd - a[i][k]).abs() / (1.0 + fd.abs()));
             }
         }
+        worst
+    }
+
+    /// The assembled arrowhead Jacobian equals a dense central-difference
+    /// Jacobian of the whole right-hand side (so the sparsity pattern is right).
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let worst = jacobian_error(0.3, [0.8, 0.3, 0.1, -0.4, 1.5, 0.7], 1.0, 0.0);
         assert!(worst < 1e-6, "worst relative Jacobian error {worst}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+        /// Same, over random states, including Delta < 0 (indented wall).
+        #[test]
+        fn jacobian_matches_finite_differences_everywhere(
+            kappa in 0.1f64..1.0,
+            delta in -0.5f64..3.0,
+            dd in -3.0f64..3.0,
+            xd in -5.0f64..5.0,
+            td in -5.0f64..5.0,
+            amp in 0.0f64..1.0,
+        ) {
+            // an even pressure bump keeps the gap positive when Delta <= 0
+            // (kappa bump = 1 - Delta lifts H(0) to about 1)
+            let bump = if delta < 0.5 { (1.0 - delta) / kappa } else { 0.0 };
+            let worst = jacobian_error(kappa, [delta, 0.0, 0.0, dd, xd, td], amp, bump);
+            proptest::prop_assert!(worst < 1e-5, "worst relative Jacobian error {}", worst);
+        }
     }
 }
