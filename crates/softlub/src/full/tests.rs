@@ -602,3 +602,43 @@ fn steady_similarity_in_kappa_times_speed() {
     let exact = -PI * (0.2f64).sqrt() * 3.0 / 0.7f64.sqrt();
     assert!((c.full.d_sigma_par - exact).abs() < 1e-4 * exact.abs());
 }
+
+/// Widening the domain at the same centre spacing (N - 1 proportional to
+/// asinh(L)) changes a Fig. 2 trajectory by far less than halving the
+/// spacing does: the far-field treatment makes L = 40 wide enough.
+#[test]
+fn fig2_trajectory_independent_of_domain_width() {
+    let case = crate::Preset::Fig2.case();
+    let opts = SolveOptions {
+        t_end: 1.0,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    let end = |n: usize, l: f64| {
+        let fo = FullOptions {
+            n_grid: n,
+            half_width: l,
+            rtol: Some(1e-10),
+            atol: Some(1e-12),
+            ..FullOptions::default()
+        };
+        run(&case.params, case.initial, &opts, &fo)
+            .unwrap()
+            .trajectory
+            .stop
+            .state
+    };
+    let (a, b, fine) = (end(201, 40.0), end(233, 80.0), end(401, 40.0));
+    for (x, y, z, name) in [
+        (a.delta, b.delta, fine.delta, "Delta"),
+        (a.delta_dot, b.delta_dot, fine.delta_dot, "Delta'"),
+        (a.x_g_dot, b.x_g_dot, fine.x_g_dot, "X_G'"),
+    ] {
+        assert!(
+            (x - y).abs() < 0.1 * (x - z).abs(),
+            "{name}: L change {}, N change {}",
+            x - y,
+            x - z
+        );
+    }
+}
