@@ -204,7 +204,7 @@ pub fn run(
         .collect();
     targets.push(t_end);
     targets.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    targets.dedup();
+    targets.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * t_end.max(1.0));
 
     let mut ctx = Ctx {
         film: &film,

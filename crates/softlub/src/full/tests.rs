@@ -289,14 +289,24 @@ fn snapshots_are_consistent_and_written() {
     };
     let fo = FullOptions {
         n_grid: 51,
-        snapshot_times: vec![0.0, 0.3],
+        // 0.1 + 0.2 != 0.3 in floating point: must still be one output time
+        snapshot_times: vec![0.0, 0.1 + 0.2, 0.5],
         ..FullOptions::default()
     };
+    let opts = SolveOptions {
+        output: Output::Times(vec![0.0, 0.3, 0.5]),
+        ..opts
+    };
     let r = run(&case.params, case.initial, &opts, &fo).unwrap();
-    assert_eq!(r.snapshots.len(), 2);
+    assert_eq!(r.snapshots.len(), 3);
     assert_eq!(r.trajectory.samples.len(), 3);
+    assert!(r.trajectory.stats.steps < 200, "{:?}", r.trajectory.stats);
     let sn = &r.snapshots[1];
-    assert_eq!(sn.t, 0.3);
+    assert!((sn.t - 0.3).abs() < 1e-15);
+    for i in 0..sn.s.len() {
+        let expect = r.trajectory.samples[1].state.delta + sn.s[i] * sn.s[i] + 0.1 * sn.p[i];
+        assert!((sn.h[i] - expect).abs() < 1e-12);
+    }
     assert!(sn.p.iter().all(|p| p.is_finite()));
     let dir = std::env::temp_dir().join(format!("softlub-full-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -304,7 +314,7 @@ fn snapshots_are_consistent_and_written() {
     write_snapshots_csv(&path, &r.snapshots).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.starts_with("t,s,p,h\n"));
-    assert_eq!(text.lines().count(), 1 + 2 * 51);
+    assert_eq!(text.lines().count(), 1 + 3 * 51);
     std::fs::remove_dir_all(&dir).unwrap();
     let e = FullOptions {
         snapshot_times: vec![1.0],
