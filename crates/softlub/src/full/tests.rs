@@ -652,3 +652,75 @@ fn fig2_trajectory_independent_of_domain_width() {
         );
     }
 }
+
+/// Invalid options are rejected with the field named.
+#[test]
+fn invalid_options_name_the_field() {
+    let cases: Vec<(FullOptions, &str)> = vec![
+        (
+            FullOptions {
+                n_grid: 5,
+                ..FullOptions::default()
+            },
+            "n_grid",
+        ),
+        (
+            FullOptions {
+                half_width: 1.0,
+                ..FullOptions::default()
+            },
+            "half_width",
+        ),
+        (
+            FullOptions {
+                core_width: 0.0,
+                ..FullOptions::default()
+            },
+            "core_width",
+        ),
+        (
+            FullOptions {
+                contact_gap: 0.0,
+                ..FullOptions::default()
+            },
+            "contact_gap",
+        ),
+        (
+            FullOptions {
+                rtol: Some(1.0),
+                ..FullOptions::default()
+            },
+            "rtol",
+        ),
+        (
+            FullOptions {
+                atol: Some(-1.0),
+                ..FullOptions::default()
+            },
+            "atol",
+        ),
+        (
+            FullOptions {
+                snapshot_times: vec![2.0, 1.0],
+                ..FullOptions::default()
+            },
+            "snapshot time",
+        ),
+    ];
+    let case = crate::Preset::Fig2.case();
+    let opts = SolveOptions {
+        t_end: 5.0,
+        ..SolveOptions::default()
+    };
+    for (fo, field) in cases {
+        let e = run(&case.params, case.initial, &opts, &fo).unwrap_err();
+        assert!(
+            e.to_string().starts_with(&format!("invalid {field} = ")),
+            "{e}"
+        );
+    }
+    let e = steady_forces(1.0, f64::NAN, 0.0, 0.1, 0.1, &GridOptions::default()).unwrap_err();
+    assert!(e.to_string().starts_with("invalid x_dot = "), "{e}");
+    let e = steady_forces(1.0, 1.0, 0.0, -0.1, 0.1, &GridOptions::default()).unwrap_err();
+    assert!(e.to_string().starts_with("invalid kappa = "), "{e}");
+}
