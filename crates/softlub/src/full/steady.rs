@@ -8,6 +8,7 @@
 //! solution when the direct Newton iteration fails.
 
 use serde::Serialize;
+use std::f64::consts::PI;
 
 use super::forces::{integrals, Forces};
 use super::grid::{Grid, GridOptions};
@@ -171,4 +172,174 @@ pub fn steady_forces(
         deflection_ratio: kappa * pmax / delta,
         newton_iterations: iters,
     })
+}
+
+/// A steady sliding state of the full model on an incline: `Delta' = 0`,
+/// constant `X_G'` and `Theta'`, all forces balanced.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TerminalSliding {
+    /// Terminal gap `Delta_inf` (full model).
+    pub delta: f64,
+    /// Terminal sliding speed `U_inf` (full model).
+    pub x_dot: f64,
+    /// Terminal spin (zero in the asymptotic theory; O(kappa^2) here).
+    pub theta_dot: f64,
+    /// The drags at that state.
+    pub forces: Forces,
+    /// `kappa max|P| / Delta` at that state.
+    pub deflection_ratio: f64,
+    /// Eq. (ssh) for comparison.
+    pub asymptotic_delta: f64,
+    /// Eq. (ssv) for comparison.
+    pub asymptotic_x_dot: f64,
+}
+
+/// The terminal sliding state of the full model: solves
+/// `(2 xi/(3 pi)) D_perp = cos(alpha)`,
+/// `(sqrt(2 eps) xi/(3 pi)) (D_p_par + D_sigma_par) = -sqrt(eps/2) sin(alpha)` and
+/// `D_sigma_par = 0` for `(Delta, X_G', Theta')` with the full steady drags
+/// ([`steady_forces`]), by Newton's method with continuation in kappa from
+/// the asymptotic state (ssh), (ssv) at small kappa.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for `alpha` not in `(0, pi/2)` or `kappa = 0`
+/// (no terminal sliding state); [`Error::NoConvergence`] if Newton fails.
+pub fn terminal_sliding(params: &Params, grid: &GridOptions) -> Result<TerminalSliding> {
+    let (sa, ca) = params.alpha().sin_cos();
+    if !(sa > 0.0 && ca > 1e-12) {
+        return Err(Error::InvalidParameter {
+            field: "alpha",
+            value: params.alpha(),
+            allowed: "(0, pi/2) for a terminal sliding state",
+        });
+    }
+    if !(params.kappa() > 0.0) {
+        return Err(Error::InvalidParameter {
+            field: "kappa",
+            value: params.kappa(),
+            allowed: "(0, inf) for a terminal sliding state",
+        });
+    }
+    let (xi, eps) = (params.xi(), params.epsilon());
+    let target = params.kappa();
+    let asym = |k: f64| {
+        let p = params.with_kappa(k).expect("kappa > 0 is valid");
+        (
+            crate::closed_form::delta_inf(&p).expect("alpha in (0, pi/2), kappa > 0"),
+            crate::closed_form::u_inf(&p).expect("alpha in (0, pi/2), kappa > 0"),
+        )
+    };
+    let resid = |x: &[f64; 3], k: f64| -> Result<([f64; 3], SteadyForces)> {
+        let (d, u, om) = (x[0].exp(), x[1].exp(), x[2]);
+        let f = steady_forces(d, u, om, k, eps, grid)?;
+        let scale = PI * (2.0 * eps).sqrt() * u / d.sqrt();
+        Ok((
+            [
+                2.0 * xi / (3.0 * PI) * f.full.d_perp / ca - 1.0,
+                ((2.0 * eps).sqrt() * xi / (3.0 * PI) * (f.full.d_p_par + f.full.d_sigma_par)
+                    + (eps / 2.0).sqrt() * sa)
+                    / ((eps / 2.0).sqrt() * sa),
+                f.full.d_sigma_par / scale,
+            ],
+            f,
+        ))
+    };
+    let norm = |r: &[f64; 3]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
+    // continuation: kappa_0 = min(kappa, 1e-3), doubling
+    let mut k = target.min(1e-3);
+    let (d0, u0) = asym(k);
+    let mut x = [d0.ln(), u0.ln(), 0.0];
+    let mut iterations = 0;
+    loop {
+        let mut converged = false;
+        for _ in 0..40 {
+            iterations += 1;
+            let (r, _) = resid(&x, k)?;
+            if norm(&r) < 1e-10 {
+                converged = true;
+                break;
+            }
+            // finite-difference Jacobian
+            let mut jm = [[0.0; 3]; 3];
+            for c in 0..3 {
+                let mut xp = x;
+                let e = 1e-6;
+                xp[c] += e;
+                let (rp, _) = resid(&xp, k)?;
+                for row in 0..3 {
+                    jm[row][c] = (rp[row] - r[row]) / e;
+                }
+            }
+            let dx = solve3(&jm, &[-r[0], -r[1], -r[2]]).ok_or(Error::NoConvergence {
+                what: "terminal sliding state (singular Jacobian)",
+                iterations,
+                parameter: k,
+            })?;
+            let mut lam = 1.0;
+            loop {
+                let xt = [x[0] + lam * dx[0], x[1] + lam * dx[1], x[2] + lam * dx[2]];
+                if let Ok((rt, _)) = resid(&xt, k) {
+                    if norm(&rt) < norm(&r) || lam < 1e-3 {
+                        x = xt;
+                        break;
+                    }
+                }
+                lam *= 0.5;
+                if lam < 1e-3 {
+                    return Err(Error::NoConvergence {
+                        what: "terminal sliding state (line search)",
+                        iterations,
+                        parameter: k,
+                    });
+                }
+            }
+        }
+        if !converged {
+            return Err(Error::NoConvergence {
+                what: "terminal sliding state",
+                iterations,
+                parameter: k,
+            });
+        }
+        if k >= target {
+            break;
+        }
+        let next = (2.0 * k).min(target);
+        // scale the guess with the asymptotic laws Delta ~ kappa^(2/5), U ~ kappa^(1/5)
+        x[0] += 0.4 * (next / k).ln();
+        x[1] += 0.2 * (next / k).ln();
+        k = next;
+    }
+    let (_, f) = resid(&x, target)?;
+    let (da, ua) = asym(target);
+    Ok(TerminalSliding {
+        delta: x[0].exp(),
+        x_dot: x[1].exp(),
+        theta_dot: x[2],
+        forces: f.full,
+        deflection_ratio: f.deflection_ratio,
+        asymptotic_delta: da,
+        asymptotic_x_dot: ua,
+    })
+}
+
+fn solve3(a: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    if !(d.abs() > 1e-300) {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for c in 0..3 {
+        let mut m = *a;
+        for r in 0..3 {
+            m[r][c] = b[r];
+        }
+        x[c] = det(&m) / d;
+    }
+    Some(x)
 }

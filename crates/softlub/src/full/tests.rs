@@ -724,3 +724,24 @@ fn invalid_options_name_the_field() {
     let e = steady_forces(1.0, 1.0, 0.0, -0.1, 0.1, &GridOptions::default()).unwrap_err();
     assert!(e.to_string().starts_with("invalid kappa = "), "{e}");
 }
+
+/// The terminal sliding state: at small kappa it tends to Eqs. (ssh), (ssv);
+/// at Fig. 7's kappa = 0.1 it is the end state of the full dynamics.
+#[test]
+fn terminal_sliding_state() {
+    let g = grid(401, 40.0);
+    let fig7 = crate::Preset::Fig7.case().params;
+    let mut rel = Vec::new();
+    for k in [1e-4, 1e-3] {
+        let t = terminal_sliding(&fig7.with_kappa(k).unwrap(), &g).unwrap();
+        eprintln!("kappa {k}: {t:?}");
+        rel.push((t.delta / t.asymptotic_delta - 1.0).abs());
+        assert!((t.x_dot / t.asymptotic_x_dot - 1.0).abs() < 0.05, "{t:?}");
+    }
+    assert!(rel[0] < 0.05 && rel[0] < rel[1], "{rel:?}");
+    let t = terminal_sliding(&fig7, &g).unwrap();
+    eprintln!("kappa 0.1: {t:?}");
+    assert!((t.delta - 0.2433).abs() < 1e-3, "{t:?}");
+    assert!((t.x_dot - 1.6432).abs() < 1e-3, "{t:?}");
+    assert!((t.theta_dot + 0.0810).abs() < 1e-3, "{t:?}");
+}
