@@ -196,9 +196,21 @@ pub fn run(
         Output::Times(ts) => ts.clone(),
         Output::EndsOnly => vec![0.0],
     };
-    let mut targets: Vec<f64> = sample_times
+    // kappa > 0: samples by cubic Hermite interpolation between steps (z' = M^-1 F
+    // is known at both ends); the integrator stops exactly only at snapshot times
+    // and t_end. kappa = 0 (DAE: no P' for the interpolant): stop at every sample.
+    let interp = film.kappa > 0.0;
+    let tol_t = 1e-12 * t_end.max(1.0);
+    let queue: Vec<f64> = sample_times.iter().cloned().filter(|&t| t > 0.0).collect();
+    let mut si = 0;
+    let mut targets: Vec<f64> = full
+        .snapshot_times
         .iter()
-        .chain(full.snapshot_times.iter())
+        .chain(if interp {
+            [].iter()
+        } else {
+            sample_times.iter()
+        })
         .cloned()
         .filter(|&t| t > 0.0)
         .collect();
@@ -217,7 +229,10 @@ pub fn run(
     let mut jac = Jac::zeros(n);
     let mut jw = JacWork::new(&film);
     let mut f0 = vec![0.0; m];
+    let mut f1 = vec![0.0; m];
+    let mut f0_ready = false;
     let mut z_new = vec![0.0; m];
+    let mut z_int = vec![0.0; m];
     let mut stats = Stats::default();
     let mut samples = Vec::new();
     let mut snapshots = Vec::new();
@@ -225,28 +240,36 @@ pub fn run(
     let v0 = film.volume(&z);
     let mut mass_defect: f64 = 0.0;
 
-    let record = |t: f64,
-                  z: &[f64],
-                  samples: &mut Vec<Sample>,
-                  snapshots: &mut Vec<Snapshot>,
-                  pbuf: &mut Vec<f64>| {
-        let is_sample = sample_times
-            .iter()
-            .any(|&s| (s - t).abs() <= 1e-12 * t_end.max(1.0));
+    let record_sample = |t: f64, z: &[f64], samples: &mut Vec<Sample>, pbuf: &mut Vec<f64>| {
         let diag = diagnostics(&film, xi, z, pbuf);
-        if is_sample {
-            samples.push(Sample {
-                t,
-                state: State::from_array(&z[n..n + 6]),
-                diag,
-            });
-        }
-        if full
-            .snapshot_times
-            .iter()
-            .any(|&s| (s - t).abs() <= 1e-12 * t_end.max(1.0))
-        {
-            snapshots.push(snapshot(&film, t, z, pbuf));
+        samples.push(Sample {
+            t,
+            state: State::from_array(&z[n..n + 6]),
+            diag,
+        });
+    };
+    let is_snapshot = |t: f64| full.snapshot_times.iter().any(|&s| (s - t).abs() <= tol_t);
+    // cubic Hermite between (ta, za, fa) and (tb, zb, fb), derivatives F / M
+    let hermite = |ta: f64,
+                   za: &[f64],
+                   fa: &[f64],
+                   tb: f64,
+                   zb: &[f64],
+                   fb: &[f64],
+                   t: f64,
+                   out: &mut [f64]| {
+        let hh = tb - ta;
+        let th = (t - ta) / hh;
+        let (t2, t3) = (th * th, th * th * th);
+        let (h00, h10, h01, h11) = (
+            2.0 * t3 - 3.0 * t2 + 1.0,
+            t3 - 2.0 * t2 + th,
+            -2.0 * t3 + 3.0 * t2,
+            t3 - t2,
+        );
+        for i in 0..out.len() {
+            out[i] =
+                h00 * za[i] + h10 * hh * fa[i] / mass[i] + h01 * zb[i] + h11 * hh * fb[i] / mass[i];
         }
     };
 
@@ -279,7 +302,12 @@ pub fn run(
     };
 
     let mut t = 0.0;
-    record(0.0, &z, &mut samples, &mut snapshots, &mut pbuf);
+    if sample_times.first() == Some(&0.0) {
+        record_sample(0.0, &z, &mut samples, &mut pbuf);
+    }
+    if is_snapshot(0.0) {
+        snapshots.push(snapshot(&film, 0.0, &z, &mut pbuf));
+    }
     warn(0.0, &z, &mut warnings, &mut pbuf);
     let mut ti = 0;
     let mut h = 1e-5 * t_end.min(1.0);
@@ -294,7 +322,8 @@ pub fn run(
 
     while ti < targets.len() {
         if need_jac {
-            if !ctx.rhs(&z, &mut f0) || !film.jacobian(&z, &mut jac, &mut jw) {
+            let f_ok = f0_ready || ctx.rhs(&z, &mut f0);
+            if !f_ok || !film.jacobian(&z, &mut jac, &mut jw) {
                 // cannot evaluate at an accepted state: should not happen
                 let mg = gmin(&z, &mut pbuf);
                 let pmax = pbuf.iter().map(|v| v.abs()).fold(0.0, f64::max);
@@ -309,6 +338,7 @@ pub fn run(
             stats.jac_evals += 1;
             ctx.rhs_evals += 1;
             need_jac = false;
+            f0_ready = false;
         }
         let target = targets[ti];
         let hit = t + h >= target * (1.0 - 1e-14) - 1e-300;
@@ -382,7 +412,15 @@ pub fn run(
                 }
             }
             stats.steps += 1;
-            t += b;
+            let t_stop = t + b;
+            if interp && si < queue.len() && queue[si] < t_stop - tol_t && ctx.rhs(&zb, &mut f1) {
+                while si < queue.len() && queue[si] < t_stop - tol_t {
+                    hermite(t, &z, &f0, t_stop, &zb, &f1, queue[si], &mut z_int);
+                    record_sample(queue[si], &z_int, &mut samples, &mut pbuf);
+                    si += 1;
+                }
+            }
+            t = t_stop;
             z.copy_from_slice(&zb);
             warn(t, &z, &mut warnings, &mut pbuf);
             stop_reason = if contact {
@@ -400,7 +438,31 @@ pub fn run(
             });
         }
         consecutive_rejects = 0;
-        t = if hit { target } else { t + hs };
+        let t_new = if hit { target } else { t + hs };
+        if interp {
+            let mut have_f1 = false;
+            while si < queue.len() && queue[si] <= t_new + tol_t {
+                let ts = queue[si];
+                if (ts - t_new).abs() <= tol_t {
+                    record_sample(ts, &z_new, &mut samples, &mut pbuf);
+                } else {
+                    if !have_f1 {
+                        if !ctx.rhs(&z_new, &mut f1) {
+                            break; // next step's evaluation will report the problem
+                        }
+                        have_f1 = true;
+                    }
+                    hermite(t, &z, &f0, t_new, &z_new, &f1, ts, &mut z_int);
+                    record_sample(ts, &z_int, &mut samples, &mut pbuf);
+                }
+                si += 1;
+            }
+            if have_f1 {
+                std::mem::swap(&mut f0, &mut f1);
+                f0_ready = true;
+            }
+        }
+        t = t_new;
         z.copy_from_slice(&z_new);
         need_jac = true;
         let defect = (film.volume(&z) - v0 - z[n + 6]).abs() / (1.0 + v0.abs());
@@ -409,7 +471,12 @@ pub fn run(
         h = if hit { h.max(hs) } else { hs * fac };
         warn(t, &z, &mut warnings, &mut pbuf);
         if hit {
-            record(t, &z, &mut samples, &mut snapshots, &mut pbuf);
+            if !interp && sample_times.iter().any(|&s| (s - t).abs() <= tol_t) {
+                record_sample(t, &z, &mut samples, &mut pbuf);
+            }
+            if is_snapshot(t) {
+                snapshots.push(snapshot(&film, t, &z, &mut pbuf));
+            }
             ti += 1;
         }
     }

@@ -745,3 +745,49 @@ fn terminal_sliding_state() {
     assert!((t.x_dot - 1.6432).abs() < 1e-3, "{t:?}");
     assert!((t.theta_dot + 0.0810).abs() < 1e-3, "{t:?}");
 }
+
+/// Samples are interpolated (cubic Hermite) between steps when kappa > 0;
+/// they agree with runs that stop exactly at those times.
+#[test]
+fn interpolated_samples_match_exact_stops() {
+    let case = crate::Preset::Fig2.case();
+    let fo = FullOptions {
+        n_grid: 101,
+        rtol: Some(1e-9),
+        atol: Some(1e-11),
+        ..FullOptions::default()
+    };
+    let opts = SolveOptions {
+        t_end: 3.0,
+        output: Output::Uniform(31),
+        ..SolveOptions::default()
+    };
+    let r = run(&case.params, case.initial, &opts, &fo).unwrap();
+    assert_eq!(r.trajectory.samples.len(), 31);
+    for k in [3usize, 17, 29] {
+        let sample = &r.trajectory.samples[k];
+        let exact = run(
+            &case.params,
+            case.initial,
+            &SolveOptions {
+                t_end: sample.t,
+                output: Output::EndsOnly,
+                ..SolveOptions::default()
+            },
+            &fo,
+        )
+        .unwrap()
+        .trajectory
+        .stop;
+        let (a, b) = (sample.state.to_array(), exact.state.to_array());
+        for i in 0..6 {
+            assert!(
+                (a[i] - b[i]).abs() < 1e-6 * (1.0 + b[i].abs()),
+                "T = {}, {i}: {} vs {}",
+                sample.t,
+                a[i],
+                b[i]
+            );
+        }
+    }
+}
