@@ -287,6 +287,20 @@ pub fn run(
                 ),
             });
         }
+        // the contact zone has width about sqrt(min H): want >= 5 grid spacings across it
+        let width = film.min_gap(pbuf, z[n]).max(0.0).sqrt();
+        let dmin = film.grid.min_spacing();
+        if width < 5.0 * dmin && !warnings.iter().any(|w| w.code == "under_resolved") {
+            warnings.push(Warning {
+                code: "under_resolved",
+                t,
+                message: format!(
+                    "contact width sqrt(min H) = {width:.3e} is below 5 grid spacings \
+                     ({:.3e}) at T = {t:.4}: increase n_grid or decrease core_width",
+                    5.0 * dmin
+                ),
+            });
+        }
         let sd = z[n].max(0.0).sqrt();
         if sd > film.grid.half_width() / 8.0 && !warnings.iter().any(|w| w.code == "domain_small") {
             warnings.push(Warning {
