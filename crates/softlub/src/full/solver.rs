@@ -196,21 +196,17 @@ pub fn run(
         Output::Times(ts) => ts.clone(),
         Output::EndsOnly => vec![0.0],
     };
-    // kappa > 0: samples by cubic Hermite interpolation between steps (z' = M^-1 F
-    // is known at both ends); the integrator stops exactly only at snapshot times
-    // and t_end. kappa = 0 (DAE: no P' for the interpolant): stop at every sample.
-    let interp = film.kappa > 0.0;
+    // Samples by cubic Hermite interpolation between steps (z' = M^-1 F is known
+    // at both ends; at kappa = 0 the algebraic pressures, which have no z', are
+    // interpolated linearly: they enter a sample only through the diagnostics,
+    // whose deflection ratio is then 0). The integrator stops exactly only at
+    // snapshot times and t_end.
     let tol_t = 1e-12 * t_end.max(1.0);
     let queue: Vec<f64> = sample_times.iter().cloned().filter(|&t| t > 0.0).collect();
     let mut si = 0;
     let mut targets: Vec<f64> = full
         .snapshot_times
         .iter()
-        .chain(if interp {
-            [].iter()
-        } else {
-            sample_times.iter()
-        })
         .cloned()
         .filter(|&t| t > 0.0)
         .collect();
@@ -268,8 +264,11 @@ pub fn run(
             t3 - t2,
         );
         for i in 0..out.len() {
-            out[i] =
-                h00 * za[i] + h10 * hh * fa[i] / mass[i] + h01 * zb[i] + h11 * hh * fb[i] / mass[i];
+            out[i] = if mass[i] > 0.0 {
+                h00 * za[i] + h10 * hh * fa[i] / mass[i] + h01 * zb[i] + h11 * hh * fb[i] / mass[i]
+            } else {
+                (1.0 - th) * za[i] + th * zb[i]
+            };
         }
     };
 
@@ -427,7 +426,7 @@ pub fn run(
             }
             stats.steps += 1;
             let t_stop = t + b;
-            if interp && si < queue.len() && queue[si] < t_stop - tol_t && ctx.rhs(&zb, &mut f1) {
+            if si < queue.len() && queue[si] < t_stop - tol_t && ctx.rhs(&zb, &mut f1) {
                 while si < queue.len() && queue[si] < t_stop - tol_t {
                     hermite(t, &z, &f0, t_stop, &zb, &f1, queue[si], &mut z_int);
                     record_sample(queue[si], &z_int, &mut samples, &mut pbuf);
@@ -453,28 +452,26 @@ pub fn run(
         }
         consecutive_rejects = 0;
         let t_new = if hit { target } else { t + hs };
-        if interp {
-            let mut have_f1 = false;
-            while si < queue.len() && queue[si] <= t_new + tol_t {
-                let ts = queue[si];
-                if (ts - t_new).abs() <= tol_t {
-                    record_sample(ts, &z_new, &mut samples, &mut pbuf);
-                } else {
-                    if !have_f1 {
-                        if !ctx.rhs(&z_new, &mut f1) {
-                            break; // next step's evaluation will report the problem
-                        }
-                        have_f1 = true;
+        let mut have_f1 = false;
+        while si < queue.len() && queue[si] <= t_new + tol_t {
+            let ts = queue[si];
+            if (ts - t_new).abs() <= tol_t {
+                record_sample(ts, &z_new, &mut samples, &mut pbuf);
+            } else {
+                if !have_f1 {
+                    if !ctx.rhs(&z_new, &mut f1) {
+                        break; // next step's evaluation will report the problem
                     }
-                    hermite(t, &z, &f0, t_new, &z_new, &f1, ts, &mut z_int);
-                    record_sample(ts, &z_int, &mut samples, &mut pbuf);
+                    have_f1 = true;
                 }
-                si += 1;
+                hermite(t, &z, &f0, t_new, &z_new, &f1, ts, &mut z_int);
+                record_sample(ts, &z_int, &mut samples, &mut pbuf);
             }
-            if have_f1 {
-                std::mem::swap(&mut f0, &mut f1);
-                f0_ready = true;
-            }
+            si += 1;
+        }
+        if have_f1 {
+            std::mem::swap(&mut f0, &mut f1);
+            f0_ready = true;
         }
         t = t_new;
         z.copy_from_slice(&z_new);
@@ -485,9 +482,6 @@ pub fn run(
         h = if hit { h.max(hs) } else { hs * fac };
         warn(t, &z, &mut warnings, &mut pbuf);
         if hit {
-            if !interp && sample_times.iter().any(|&s| (s - t).abs() <= tol_t) {
-                record_sample(t, &z, &mut samples, &mut pbuf);
-            }
             if is_snapshot(t) {
                 snapshots.push(snapshot(&film, t, &z, &mut pbuf));
             }

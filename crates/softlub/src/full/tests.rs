@@ -533,7 +533,11 @@ fn events_are_located() {
     assert!((st.state.delta - 1e-3).abs() < 1e-10, "{}", st.state.delta);
     assert!(st.t > 1.0 && st.t < 2.0, "{}", st.t);
     // a gap of 1e-3 has a contact width of 0.03, below 5 spacings of this grid
-    assert!(r.trajectory.warnings.iter().any(|w| w.code == "under_resolved"));
+    assert!(r
+        .trajectory
+        .warnings
+        .iter()
+        .any(|w| w.code == "under_resolved"));
 
     let fast = Params::new(0.0, 10.0, 0.1, 0.1).unwrap();
     let s = State {
