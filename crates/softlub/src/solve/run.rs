@@ -1,7 +1,8 @@
-//! The run driver: integrates a [`Model`] with [`Dop853`], samples the
+//! The run driver: integrates a [`Model`] with the integrator chosen by
+//! [`SolveOptions::method`] (see [`super::auto`]), samples the
 //! output, watches the terminal events and classifies the stop.
 
-use super::dop853::Dop853;
+use super::auto::AutoStepper;
 use super::options::{Output, SolveOptions};
 use super::outcome::{
     Block, Diagnostics, Sample, SingularKind, Stats, Stop, StopReason, Trajectory, Warning,
@@ -31,6 +32,38 @@ pub struct Shape {
     pub delta_max: f64,
     /// First time `X_G'` changed sign (a reversal), if it did.
     pub reversal_t: Option<f64>,
+}
+
+impl Shape {
+    /// The shape seen through the samples of a trajectory only (for solvers
+    /// that do not track it step by step, e.g. the full model); the reversal
+    /// time is interpolated linearly between samples.
+    pub fn from_samples(samples: &[Sample]) -> Self {
+        let mut sh = Shape {
+            delta_min: f64::INFINITY,
+            delta_max: f64::NEG_INFINITY,
+            ..Shape::default()
+        };
+        let mut prev_sign = 0.0;
+        let x0 = samples.first().map(|s| s.state.x_g_dot).unwrap_or(0.0);
+        for (i, s) in samples.iter().enumerate() {
+            sh.delta_min = sh.delta_min.min(s.state.delta);
+            sh.delta_max = sh.delta_max.max(s.state.delta);
+            let sg = s.state.delta_dot.signum();
+            if s.state.delta_dot != 0.0 {
+                if prev_sign != 0.0 && sg != prev_sign {
+                    sh.delta_extrema += 1;
+                }
+                prev_sign = sg;
+            }
+            if sh.reversal_t.is_none() && i > 0 && x0 != 0.0 && s.state.x_g_dot * x0 < 0.0 {
+                let a = &samples[i - 1];
+                let (va, vb) = (a.state.x_g_dot, s.state.x_g_dot);
+                sh.reversal_t = Some(a.t + (s.t - a.t) * va / (va - vb));
+            }
+        }
+        sh
+    }
 }
 
 /// A trajectory together with its shape summary.
@@ -130,7 +163,7 @@ pub fn run<M: Model + ?Sized>(
                         steps: counters.steps,
                         rejected: counters.rejected,
                         rhs_evals: counters.rhs_evals,
-                        jac_evals: 0,
+                        jac_evals: counters.jac_evals,
                     },
                 },
                 shape: rec.shape,
@@ -153,18 +186,19 @@ pub fn run<M: Model + ?Sized>(
         model.derivative(y, dy);
         true
     };
-    let mut ode = Dop853::new(&mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
+    let mut ode = AutoStepper::new(opts.method, &mut rhs, 0.0, y0, opts.rtol, opts.atol)?;
     rec.observe(0.0, &y0);
     let contact_tol = (floor * opts.singular_rtol).max(1e-12);
 
+    let approach_fraction = (2.0 * opts.rtol.powf(0.125)).clamp(0.05, 0.3);
     loop {
-        if ode.counters.steps >= opts.max_steps {
+        if ode.counters().steps >= opts.max_steps {
             return Err(Error::TooManySteps {
                 t: ode.t(),
                 max_steps: opts.max_steps,
             });
         }
-        let h_max = approach_limit(&sides, floor, ode.y(), ode.f());
+        let h_max = approach_limit(&sides, floor, ode.y(), ode.f(), approach_fraction);
         if let Err(e) = ode.step(&mut rhs, opts.t_end, h_max) {
             // A step-size collapse next to a singular height or the floor is
             // that event: either reached to round-off, or a finite-time
@@ -176,7 +210,7 @@ pub fn run<M: Model + ?Sized>(
                 .iter()
                 .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < SINGULAR_COLLAPSE_RTOL)
             {
-                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters);
+                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters());
             }
             if y[0] - floor < 1e-6 * floor.max(1e-3) {
                 let stop = Stop {
@@ -184,7 +218,10 @@ pub fn run<M: Model + ?Sized>(
                     reason: StopReason::Contact { floor },
                     state: State::from_array(&y),
                 };
-                return finish(samples, stop, rec, ode.counters);
+                return finish(samples, stop, rec, ode.counters());
+            }
+            if matches!(e, Error::StepSizeTooSmall { .. }) {
+                return finish(samples, blow_up_stop(t, &y), rec, ode.counters());
             }
             return Err(e);
         }
@@ -203,7 +240,7 @@ pub fn run<M: Model + ?Sized>(
                 reason: StopReason::LubricationLost { threshold: lub },
                 state: State::from_array(&yc),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
         let needs_dense = (next < times.len() && times[next] <= t) || rec.reversal_pending(&y);
         if needs_dense {
@@ -226,18 +263,23 @@ pub fn run<M: Model + ?Sized>(
             let dt = time_to_barrier(dist, -side * y[3], -side * f[3]);
             if dt < opts.arrival_tol || dist / s.height < opts.singular_rtol {
                 let stop = singular_stop(model, t + dt.min(opts.arrival_tol), &y, s);
-                return finish(samples, stop, rec, ode.counters);
+                return finish(samples, stop, rec, ode.counters());
             }
         }
         let dist = y[0] - floor;
         let dt = time_to_barrier(dist, -y[3], -f[3]);
+        if dt < opts.arrival_tol && dist > BLOW_UP_MIN_GAP {
+            // "Arriving" at the floor within arrival_tol from a finite
+            // distance means a diverging velocity, not a contact.
+            return finish(samples, blow_up_stop(t, &y), rec, ode.counters());
+        }
         if dt < opts.arrival_tol || dist < contact_tol {
             let stop = Stop {
                 t: t + dt.min(opts.arrival_tol),
                 reason: StopReason::Contact { floor },
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
         if t >= opts.t_end {
             let stop = Stop {
@@ -245,8 +287,21 @@ pub fn run<M: Model + ?Sized>(
                 reason: StopReason::EndTime,
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters);
+            return finish(samples, stop, rec, ode.counters());
         }
+    }
+}
+
+/// A predicted arrival at the floor from farther than this is a blow-up.
+const BLOW_UP_MIN_GAP: f64 = 1e-6;
+
+fn blow_up_stop(t: f64, y: &[f64; 6]) -> Stop {
+    Stop {
+        t,
+        reason: StopReason::BlowUp {
+            speed: y[3].abs().max(y[4].abs()).max(y[5].abs()),
+        },
+        state: State::from_array(y),
     }
 }
 
@@ -254,7 +309,18 @@ pub fn run<M: Model + ?Sized>(
 /// (singular height or floor): a fifth of the predicted time to reach it from the
 /// current gap, velocity and acceleration. Approaching a barrier, steps then
 /// shrink geometrically instead of being refused stage by stage.
-fn approach_limit(sides: &[(SingularHeight, f64)], floor: f64, y: &[f64; 6], f: &[f64; 6]) -> f64 {
+///
+/// The fraction, `2 rtol^(1/8)` clamped to [0.05, 0.3], is about the step
+/// fraction DOP853's error control itself accepts on the way into a
+/// singular height (the velocity's derivatives grow like inverse powers of
+/// the remaining time); measured best at rtol 1e-8 (0.2) and 1e-10 (0.1).
+fn approach_limit(
+    sides: &[(SingularHeight, f64)],
+    floor: f64,
+    y: &[f64; 6],
+    f: &[f64; 6],
+    fraction: f64,
+) -> f64 {
     let mut t = time_to_barrier(y[0] - floor, -y[3], -f[3]);
     for (s, side) in sides {
         t = t.min(time_to_barrier(
@@ -263,11 +329,8 @@ fn approach_limit(sides: &[(SingularHeight, f64)], floor: f64, y: &[f64; 6], f: 
             -side * f[3],
         ));
     }
-    APPROACH_FRACTION * t
+    fraction * t
 }
-
-/// Fraction of the predicted time to the nearest barrier a step may take.
-const APPROACH_FRACTION: f64 = 0.2;
 
 /// Predicted time to cover `dist > 0` at speed `v` and acceleration `a`
 /// towards the barrier (infinite if not approaching).

@@ -10,6 +10,8 @@ pub trait Stepper<const N: usize> {
     fn t(&self) -> f64;
     /// Current state.
     fn y(&self) -> &[f64; N];
+    /// Derivative `f(t, y)` at the current state.
+    fn f(&self) -> &[f64; N];
     /// Start of the last accepted step.
     fn t_old(&self) -> f64;
     /// Take one accepted step, never beyond `t_bound` nor longer than `h_max`.
@@ -23,4 +25,58 @@ pub trait Stepper<const N: usize> {
     fn interpolate(&self, t: f64) -> [f64; N];
     /// Counters so far.
     fn counters(&self) -> Counters;
+}
+
+impl<const N: usize> Stepper<N> for super::dop853::Dop853<N> {
+    fn t(&self) -> f64 {
+        Self::t(self)
+    }
+    fn y(&self) -> &[f64; N] {
+        Self::y(self)
+    }
+    fn f(&self) -> &[f64; N] {
+        Self::f(self)
+    }
+    fn t_old(&self) -> f64 {
+        Self::t_old(self)
+    }
+    fn step(&mut self, rhs: &mut dyn OdeRhs<N>, t_bound: f64, h_max: f64) -> Result<()> {
+        Self::step(self, rhs, t_bound, h_max)
+    }
+    fn prepare_dense(&mut self, rhs: &mut dyn OdeRhs<N>) -> bool {
+        Self::prepare_dense(self, rhs)
+    }
+    fn interpolate(&self, t: f64) -> [f64; N] {
+        Self::interpolate(self, t)
+    }
+    fn counters(&self) -> Counters {
+        self.counters
+    }
+}
+
+impl<const N: usize> Stepper<N> for super::radau5::Radau5<N> {
+    fn t(&self) -> f64 {
+        Self::t(self)
+    }
+    fn y(&self) -> &[f64; N] {
+        Self::y(self)
+    }
+    fn f(&self) -> &[f64; N] {
+        Self::f(self)
+    }
+    fn t_old(&self) -> f64 {
+        Self::t_old(self)
+    }
+    fn step(&mut self, rhs: &mut dyn OdeRhs<N>, t_bound: f64, h_max: f64) -> Result<()> {
+        Self::step(self, rhs, t_bound, h_max)
+    }
+    fn prepare_dense(&mut self, rhs: &mut dyn OdeRhs<N>) -> bool {
+        Self::prepare_dense(self, rhs)
+    }
+    fn interpolate(&self, t: f64) -> [f64; N] {
+        Self::interpolate(self, t)
+    }
+    fn counters(&self) -> Counters {
+        self.counters
+    }
 }
