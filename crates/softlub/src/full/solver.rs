@@ -140,7 +140,8 @@ fn snapshot(film: &Film, t: f64, z: &[f64], pbuf: &mut Vec<f64>) -> Snapshot {
 /// times (the integrator stops exactly at each), then the stop.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for invalid options; [`Error::NoConvergence`]
+/// [`Error::InvalidParameter`] for invalid options, or (`initial_pressure`)
+/// when the initial pressure leaves no positive gap; [`Error::NoConvergence`]
 /// if the quasi-static initial pressure cannot be computed;
 /// [`Error::TooManySteps`] past `opts.max_steps`.
 pub fn run(
@@ -185,6 +186,20 @@ pub fn run(
             parameter: 0.0,
         })?;
         z[..n].copy_from_slice(&p);
+    }
+
+    {
+        let mut pb = Vec::with_capacity(n + 2);
+        film.full_pressure(&z[..n], &z[n..n + 6], &mut pb);
+        let g0 = film.min_gap(&pb, z[n]);
+        if !(g0 > floor) {
+            return Err(Error::InvalidParameter {
+                field: "initial_pressure",
+                value: g0,
+                allowed: "an initial minimum gap min H above contact_gap (the quasi-static \
+                          pressure deflects the wall into the cylinder here: use Zero)",
+            });
+        }
     }
 
     // output and snapshot times

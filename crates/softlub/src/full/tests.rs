@@ -797,3 +797,31 @@ fn interpolated_samples_match_exact_stops() {
         }
     }
 }
+
+/// A quasi-static start whose suction lifts the wall into the cylinder
+/// (min H <= 0 at T = 0) is rejected with the field named.
+#[test]
+fn impossible_initial_pressure_is_rejected() {
+    let p = Params::new(0.0, 1.0, 1.0, 0.1).unwrap();
+    let s = State {
+        delta: 1.0,
+        x_g_dot: 10.0,
+        ..State::default()
+    };
+    let opts = SolveOptions {
+        t_end: 1.0,
+        ..SolveOptions::default()
+    };
+    let fo = FullOptions {
+        initial_pressure: InitialPressure::QuasiStatic,
+        ..FullOptions::default()
+    };
+    let e = run(&p, InitialState::new(s).unwrap(), &opts, &fo).unwrap_err();
+    assert!(
+        e.to_string().starts_with("invalid initial_pressure = -"),
+        "{e}"
+    );
+    // the undeformed start is fine
+    let fo = FullOptions::default();
+    assert!(run(&p, InitialState::new(s).unwrap(), &opts, &fo).is_ok());
+}
