@@ -13,8 +13,8 @@ use super::{FullOptions, InitialPressure};
 use crate::error::{Error, Result};
 use crate::params::{InitialState, Params, State};
 use crate::solve::{
-    Block, Diagnostics, ModelKind, Output, Sample, SingularKind, SolveOptions, Stats, Stop,
-    StopReason, Trajectory, Warning,
+    Diagnostics, ModelKind, Output, Sample, SolveOptions, Stats, Stop, StopReason, Trajectory,
+    Warning,
 };
 
 /// Pressure and gap profiles at one time.
@@ -52,8 +52,8 @@ pub struct FullRun {
     /// (for reference, evaluated at `max(Delta, 1e-6)`); `deflection_ratio` is `kappa max|P| / min_s H`
     /// actual pressure. A [`Breakdown`] is reported as
     /// [`StopReason::Contact`] (floor = the minimum gap reached) when the gap
-    /// closed, and otherwise as [`StopReason::Singularity`] with
-    /// `block = normal`, `height = Delta`, `kind = crash`; see `breakdown`.
+    /// closed, and otherwise as [`StopReason::BlowUp`] (the full model has no
+    /// mass matrix, hence no singular height); see `breakdown`.
     pub trajectory: Trajectory,
     /// Snapshots at the requested times (up to the stop).
     pub snapshots: Vec<Snapshot>,
@@ -510,10 +510,12 @@ pub fn run(
             if b.min_gap < 10.0 * floor {
                 StopReason::Contact { floor: b.min_gap }
             } else {
-                StopReason::Singularity {
-                    block: Block::Normal,
-                    height: state.delta,
-                    kind: SingularKind::Crash,
+                StopReason::BlowUp {
+                    speed: state
+                        .delta_dot
+                        .abs()
+                        .max(state.x_g_dot.abs())
+                        .max(state.theta_dot.abs()),
                 }
             }
         }
