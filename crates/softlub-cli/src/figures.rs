@@ -1724,7 +1724,7 @@ pub fn report(figs: &[PaperFigure], command: &str) -> String {
         env!("CARGO_PKG_VERSION")
     );
     s += "Salez & Mahadevan, J. Fluid Mech. 779, 181–196 (2015), Figs. 2–7, from the built-in presets \
-          (`softlub run --preset figN`), Eq. (tdirect) integrated with DOP853 at rtol 1e-10, atol 1e-12. \
+          (`softlub run --preset figN`), Eq. (tdirect) integrated with DOP853, switching to RADAU5 where the run turns stiff (`--method auto`), at rtol 1e-10, atol 1e-12. \
           \"paper\" is the number (or statement) printed in the paper; \"relative difference\" is \
           (softlub − paper)/|paper|. Rows are tagged with a `key` for scripts. \
           Dashed curves are the order-reduced model (physics notes §4), shown where it helps; wide translucent \
