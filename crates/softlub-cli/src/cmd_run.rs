@@ -21,6 +21,10 @@ pub struct RunArgs {
     /// Print a JSON summary on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Draw the standard panels (Delta, X_G', Theta', m_z and deflection
+    /// diagnostics) to this .png or .svg file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
     /// Units of the `--out` trajectory: `dimensionless` (default) or `si`
     /// (seconds, metres, m/s, rad/s; needs a `[physical]` table in the config).
     #[arg(long, value_enum, default_value = "dimensionless")]
@@ -172,6 +176,9 @@ pub fn summary(setup: &Setup, r: &Run) -> Value {
     if let StopReason::LubricationLost { threshold } = t.stop.reason {
         stop["threshold"] = jnum(threshold);
     }
+    if let StopReason::BlowUp { speed } = t.stop.reason {
+        stop["speed"] = jnum(speed);
+    }
     let opt = |x: Option<f64>| x.map(jnum).unwrap_or(Value::Null);
     let mut out = json!({
         "softlub_version": env!("CARGO_PKG_VERSION"),
@@ -281,6 +288,9 @@ pub fn human(setup: &Setup, r: &Run) -> String {
         StopReason::LubricationLost { threshold } => {
             format!("lubrication lost: Delta > 1/epsilon = {threshold}")
         }
+        StopReason::BlowUp { speed } => format!(
+            "blow-up: the velocities diverge in finite time (|speed| = {speed:.3e}) away from any singular height"
+        ),
     };
     s += &format!("  stopped at T = {:.10}: {why}\n", t.stop.t);
     s += &format!(
@@ -331,6 +341,9 @@ pub fn pressure_csv(r: &Run, times: Option<&[f64]>) -> String {
 
 /// Entry point of `softlub run`.
 pub fn run(a: &RunArgs) -> Result<()> {
+    if let Some(p) = &a.plot {
+        crate::plot::Format::from_path(p)?;
+    }
     let setup = a.params.setup()?;
     if a.snapshots.is_some() && setup.model != ModelChoice::Full {
         anyhow::bail!("--snapshots needs --model full (the ODE models have no pressure field)");
@@ -354,6 +367,13 @@ pub fn run(a: &RunArgs) -> Result<()> {
             path,
             pressure_csv(&r, a.pressure_times.as_deref()).as_bytes(),
         )?;
+    }
+    if let Some(path) = &a.plot {
+        let title = match setup.preset {
+            Some(p) => format!("softlub run --preset {}", p.name()),
+            None => "softlub run".to_string(),
+        };
+        crate::plot::save(&crate::panels::standard_figure(&title, &r), path)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary(&setup, &r))?);

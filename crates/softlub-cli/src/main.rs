@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod cmd_compare;
+mod cmd_figures;
 mod cmd_forces;
 mod cmd_merge;
 mod cmd_predict;
@@ -11,9 +12,12 @@ mod cmd_run;
 mod cmd_sweep;
 mod cmd_threshold;
 mod cmd_units;
+mod figures;
 mod io;
+mod panels;
 #[cfg(feature = "parquet")]
 mod parquet_out;
+mod plot;
 mod plot_sweep;
 mod setup;
 
@@ -32,6 +36,8 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Print every closed-form prediction of the paper for the parameters.
     Predict(cmd_predict::PredictArgs),
+    /// Regenerate the paper's Figs. 2-7 (PNG + SVG) and a report of paper vs softlub numbers.
+    Figures(cmd_figures::FiguresArgs),
     /// SI inputs to epsilon, xi, kappa, scales, wall regime and validity checks.
     Units(cmd_units::UnitsArgs),
     /// Asymptotic, order-reduced and full thin-film models side by side.
@@ -51,6 +57,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Run(a) => cmd_run::run(a),
         Command::Predict(a) => cmd_predict::run(a),
+        Command::Figures(a) => cmd_figures::run(a),
         Command::Units(a) => cmd_units::run(a),
         Command::Forces(a) => cmd_forces::run(a),
         Command::Compare(a) => cmd_compare::run(a),

@@ -96,6 +96,7 @@ pub fn color(o: Outcome) -> RGBColor {
         Outcome::SteadySliding => RGBColor(31, 119, 180),
         Outcome::LiftOff => RGBColor(148, 103, 189),
         Outcome::Contact => RGBColor(140, 86, 75),
+        Outcome::BlowUp => RGBColor(227, 119, 194),
         Outcome::Reversal => RGBColor(255, 127, 14),
         Outcome::StillRunning => RGBColor(127, 127, 127),
         Outcome::SolverFailure => RGBColor(0, 0, 0),

@@ -30,6 +30,10 @@ pub enum Outcome {
     LiftOff,
     /// `Delta` reached the contact floor.
     Contact,
+    /// The velocities ran away far from every singular height and from the
+    /// floor (a run-away of the model's own nonlinear terms, e.g. the
+    /// order-reduced model's `-21 Delta'^2` term): [`StopReason::BlowUp`].
+    BlowUp,
     /// `X_G'` changed sign and the run reached the end time without another class.
     Reversal,
     /// Reached the end time, not at the terminal state.
@@ -41,12 +45,13 @@ pub enum Outcome {
 
 impl Outcome {
     /// Every class, in legend order.
-    pub const ALL: [Outcome; 8] = [
+    pub const ALL: [Outcome; 9] = [
         Outcome::SingularCrash,
         Outcome::SingularWhileSliding,
         Outcome::SteadySliding,
         Outcome::LiftOff,
         Outcome::Contact,
+        Outcome::BlowUp,
         Outcome::Reversal,
         Outcome::StillRunning,
         Outcome::SolverFailure,
@@ -60,6 +65,7 @@ impl Outcome {
             Outcome::SteadySliding => "steady_sliding",
             Outcome::LiftOff => "lift_off",
             Outcome::Contact => "contact",
+            Outcome::BlowUp => "blow_up",
             Outcome::Reversal => "reversal",
             Outcome::StillRunning => "still_running",
             Outcome::SolverFailure => "solver_failure",
@@ -121,6 +127,7 @@ pub fn classify(
         },
         StopReason::Contact { .. } => Outcome::Contact,
         StopReason::LubricationLost { .. } => Outcome::LiftOff,
+        StopReason::BlowUp { .. } => Outcome::BlowUp,
         StopReason::EndTime => {
             if is_steady(&stop.state, p, model, o) {
                 Outcome::SteadySliding
@@ -330,6 +337,7 @@ mod tests {
             c(StopReason::LubricationLost { threshold: 10.0 }),
             Outcome::LiftOff
         );
+        assert_eq!(c(StopReason::BlowUp { speed: 1e9 }), Outcome::BlowUp);
         assert_eq!(c(StopReason::EndTime), Outcome::StillRunning);
         // A reversal does not override a terminal event ...
         let rev = Shape {
