@@ -529,3 +529,37 @@ fn parquet_has_the_rows_of_the_csv() {
         assert_eq!(cols[16].1, Field::Long(cells[16].parse().unwrap()));
     }
 }
+
+#[test]
+fn fig6_reversal_is_flagged_beside_its_stop_class() {
+    // Fig. 6 (alpha = 0, xi = 10, X_G'(0) = 1, Theta'(0) = 10) reverses at
+    // T ~ 0.41 and then blows up at the tangential singular height
+    // (kappa eps xi / 4)^(2/5) ~ 0.2287: class singular_crash, reversed = 1.
+    // Without spin there is no reversal.
+    let d = tempfile::tempdir().unwrap();
+    let cfg = write(
+        d.path(),
+        "f6.toml",
+        "[base]\npreset = \"fig6\"\n[axes]\ntheta_dot0 = [0.0, 10.0]\n",
+    );
+    let out = d.path().join("out");
+    ok(&["sweep", "--config", s(&cfg), "--out", s(&out), "--quiet"]);
+    let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    // Columns: theta_dot0, outcome, singular_block, singular_height, t_stop, 6 state,
+    // delta_extrema, reversed, reversal_t, ...
+    let spin = &rows[1];
+    assert_eq!(&spin[1..3], ["singular_crash", "tangential"]);
+    assert!(
+        (spin[3].parse::<f64>().unwrap() - (0.1f64 * 0.1 * 10.0 / 4.0).powf(0.4)).abs() < 1e-12
+    );
+    assert_eq!(spin[12], "1");
+    let tr: f64 = spin[13].parse().unwrap();
+    assert!(tr > 0.35 && tr < 0.45, "{tr}");
+    assert_eq!(rows[0][12], "0");
+    assert_eq!(rows[0][13], "");
+}
