@@ -1,0 +1,160 @@
+//! softlub's side of the peer comparison (`bench/peers/run`, issue 7).
+//!
+//! ```text
+//! cargo run --release --example peer_timing -- \
+//!     --problems fig2,fig5-fast:rigid --rtols 1e-6,1e-8 [--atol-factor 1e-2] \
+//!     [--min-time 0.05] [--rhs-cost]
+//! ```
+//!
+//! A problem is a preset name (asymptotic model, Eq. (tdirect)) or
+//! `preset:rigid` (the rigid-wall model of Appendix A). For each problem and
+//! rtol it prints one JSON line: the stop (reason, time, state), the solver
+//! statistics and the mean wall time per trajectory over repeated runs lasting
+//! at least `--min-time` seconds (`Output::EndsOnly`, atol = rtol x
+//! atol-factor). With `--rhs-cost` each line also carries `rhs_ns`, the cost of
+//! one evaluation of the model's state derivative alone, timed in a tight loop.
+use softlub::model::{Asymptotic, Model, Rigid};
+use softlub::solve::{run, Block, Output, SolveOptions, StopReason};
+use softlub::Preset;
+use std::hint::black_box;
+use std::time::Instant;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut problems = String::from("fig2");
+    let mut rtols = String::from("1e-8");
+    let mut atol_factor = 1e-2;
+    let mut min_time = 0.05;
+    let mut rhs_cost = false;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut val = || args.next().ok_or(format!("{a} needs a value"));
+        match a.as_str() {
+            "--problems" => problems = val()?,
+            "--rtols" => rtols = val()?,
+            "--atol-factor" => atol_factor = val()?.parse()?,
+            "--min-time" => min_time = val()?.parse()?,
+            "--rhs-cost" => rhs_cost = true,
+            _ => return Err(format!("unknown argument {a}").into()),
+        }
+    }
+    let rtols: Vec<f64> = rtols.split(',').map(str::parse).collect::<Result<_, _>>()?;
+    for name in problems.split(',') {
+        let (preset, rigid) = match name.strip_suffix(":rigid") {
+            Some(p) => (p, true),
+            None => (name, false),
+        };
+        let preset = Preset::from_name(preset).ok_or(format!("unknown preset {preset}"))?;
+        let case = preset.case();
+        // Concrete model types (static dispatch), as a user would call `run`.
+        if rigid {
+            problem(
+                name,
+                &Rigid::new(case.params),
+                &case,
+                &rtols,
+                atol_factor,
+                min_time,
+                rhs_cost,
+            )?;
+        } else {
+            let m = Asymptotic::new(case.params);
+            problem(name, &m, &case, &rtols, atol_factor, min_time, rhs_cost)?;
+        }
+    }
+    Ok(())
+}
+
+/// Time one problem at each rtol and print its JSON lines.
+fn problem<M: Model>(
+    name: &str,
+    model: &M,
+    case: &softlub::Case,
+    rtols: &[f64],
+    atol_factor: f64,
+    min_time: f64,
+    rhs_cost: bool,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let rhs_ns = rhs_cost.then(|| rhs_cost_ns(model, case.initial.state().to_array()));
+    {
+        for &rtol in rtols {
+            let opts = SolveOptions {
+                t_end: case.t_end,
+                rtol,
+                atol: rtol * atol_factor,
+                output: Output::EndsOnly,
+                ..Default::default()
+            };
+            let mut line = serde_json::json!({
+                "tool": "softlub", "method": "dop853", "problem": name,
+                "rtol": rtol, "atol": opts.atol,
+                "params": [case.params.alpha(), case.params.xi(), case.params.kappa(),
+                           case.params.epsilon(), case.t_end],
+            });
+            if let Some(ns) = rhs_ns {
+                line["rhs_ns"] = ns.into();
+            }
+            let start = Instant::now();
+            let mut reps = 0u32;
+            let first = run(model, case.initial, &opts);
+            reps += 1;
+            match first {
+                Err(e) => {
+                    line["ok"] = false.into();
+                    line["error"] = e.to_string().into();
+                    line["time_s"] = start.elapsed().as_secs_f64().into();
+                }
+                Ok(r) => {
+                    while start.elapsed().as_secs_f64() < min_time {
+                        black_box(run(model, black_box(case.initial), &opts)?);
+                        reps += 1;
+                    }
+                    let t = &r.trajectory;
+                    let stop = match t.stop.reason {
+                        StopReason::EndTime => "end_time",
+                        StopReason::Singularity {
+                            block: Block::Normal,
+                            ..
+                        } => "singularity",
+                        StopReason::Singularity {
+                            block: Block::Tangential,
+                            ..
+                        } => "singularity_tangential",
+                        StopReason::Contact { .. } => "contact",
+                        StopReason::LubricationLost { .. } => "lubrication_lost",
+                    };
+                    line["ok"] = true.into();
+                    line["stop"] = stop.into();
+                    line["reason"] = serde_json::to_value(t.stop.reason)?;
+                    line["t"] = t.stop.t.into();
+                    line["y"] = t.stop.state.to_array().to_vec().into();
+                    line["steps"] = t.stats.steps.into();
+                    line["rejected"] = t.stats.rejected.into();
+                    line["rhs_evals"] = t.stats.rhs_evals.into();
+                    line["time_s"] = (start.elapsed().as_secs_f64() / f64::from(reps)).into();
+                }
+            }
+            line["repeats"] = reps.into();
+            println!("{line}");
+        }
+    }
+    Ok(())
+}
+
+/// Nanoseconds per call of `Model::derivative` alone, over slightly varied
+/// states (so that nothing is hoisted out of the loop).
+fn rhs_cost_ns<M: Model>(model: &M, y0: [f64; 6]) -> f64 {
+    let mut y = y0;
+    let mut dy = [0.0; 6];
+    let n = 2_000_000u32;
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let start = Instant::now();
+        for i in 0..n {
+            y[0] = y0[0] * (1.0 + 1e-9 * f64::from(i & 1023));
+            model.derivative(black_box(&y), &mut dy);
+            black_box(&dy);
+        }
+        best = best.min(start.elapsed().as_secs_f64() * 1e9 / f64::from(n));
+    }
+    best
+}
