@@ -1,0 +1,411 @@
+//! Automatic choice of the integrator: DOP853 while the problem is not stiff,
+//! RADAU5 from the moment it becomes stiff.
+//!
+//! Stiffness is detected with Hairer's test for DOP853: the quotient
+//! `h |lambda| ~ h ||f(y_new) - k_12|| / ||y_new - Y_12||` of the two last
+//! stages (both at `c = 1`) estimates how far the step sits along the
+//! dominant eigenvalue. DOP853's stability boundary on the negative real axis
+//! is near 6.1 (Hairer's threshold); here the switch threshold is
+//! [`STIFF_H_LAMBDA`] = 4: on softlub's stiff runs the estimate, rough for a
+//! nonlinear 6-d system, plateaus at 5-6.4 for thousands of stability-limited
+//! steps before crossing 6.1 often enough, and wherever it stays above 4
+//! RADAU5 is measured to be the cheaper method at the default tolerances (on
+//! the presets and on a 300-case random sweep of all three models, 4 instead
+//! of 6.1 saves 47 % of the right-hand-side evaluations on the rigid model,
+//! 42 % on the order-reduced one, 9 % on the asymptotic one, with the same
+//! stops). After 15 such accepted steps (a run of 6 steps below resets the
+//! count) the problem is declared stiff and the integration goes on with
+//! RADAU5 from the current state; it does not switch back.
+//!
+//! The switch is made at the *start* of the next step, so that the dense
+//! output of the step just taken (used by the driver for samples and events)
+//! is still the one of the method that took it: sampling and event location
+//! stay exact across the switch.
+//!
+//! ## Reference
+//! E. Hairer, G. Wanner, *Solving Ordinary Differential Equations II*, 2nd
+//! ed., section IV.2 (automatic stiffness detection) and the code DOP853.
+
+use super::dop853::{Counters, Dop853, OdeRhs};
+use super::options::Method;
+use super::radau5::Radau5;
+use super::stepper::Stepper;
+use crate::error::Result;
+
+/// Stiffness indicator `h |lambda|` above which a DOP853 step counts as
+/// stability-limited (Hairer uses 6.1, DOP853's stability boundary; see the
+/// module doc for why 4).
+pub const STIFF_H_LAMBDA: f64 = 4.0;
+/// Number of stiff-looking accepted steps that triggers the switch.
+pub const STIFF_STEPS: usize = 15;
+/// Consecutive non-stiff steps that reset the stiff count.
+const NONSTIFF_RESET: usize = 6;
+
+#[derive(Debug, Clone)]
+enum Inner<const N: usize> {
+    Dop(Dop853<N>),
+    Radau(Box<Radau5<N>>),
+}
+
+/// An integrator chosen by [`Method`], switching from DOP853 to RADAU5 under
+/// [`Method::Auto`] when the problem turns stiff.
+#[derive(Debug, Clone)]
+pub struct AutoStepper<const N: usize> {
+    method: Method,
+    inner: Inner<N>,
+    rtol: f64,
+    atol: f64,
+    /// Counters of the retired DOP853 after a switch.
+    retired: Counters,
+    stiff: usize,
+    nonstiff: usize,
+    switch_pending: bool,
+    switched_at: Option<f64>,
+}
+
+impl<const N: usize> AutoStepper<N> {
+    /// Start at `(t0, y0)` with `method` and tolerances `rtol`, `atol`.
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidParameter`] when `y0` is outside the model's domain.
+    pub fn new(
+        method: Method,
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        t0: f64,
+        y0: [f64; N],
+        rtol: f64,
+        atol: f64,
+    ) -> Result<Self> {
+        let inner = match method {
+            Method::Radau5 => Inner::Radau(Box::new(Radau5::new(rhs, t0, y0, rtol, atol)?)),
+            Method::Dop853 | Method::Auto => Inner::Dop(Dop853::new(rhs, t0, y0, rtol, atol)?),
+        };
+        Ok(Self {
+            method,
+            inner,
+            rtol,
+            atol,
+            retired: Counters::default(),
+            stiff: 0,
+            nonstiff: 0,
+            switch_pending: false,
+            switched_at: None,
+        })
+    }
+
+    /// Time at which [`Method::Auto`] switched to RADAU5, if it did.
+    pub fn switched_at(&self) -> Option<f64> {
+        self.switched_at
+    }
+
+    /// Whether RADAU5 is the current integrator.
+    pub fn is_implicit(&self) -> bool {
+        matches!(self.inner, Inner::Radau(_))
+    }
+
+    /// Current time.
+    pub fn t(&self) -> f64 {
+        match &self.inner {
+            Inner::Dop(d) => d.t(),
+            Inner::Radau(r) => r.t(),
+        }
+    }
+    /// Current state.
+    pub fn y(&self) -> &[f64; N] {
+        match &self.inner {
+            Inner::Dop(d) => d.y(),
+            Inner::Radau(r) => r.y(),
+        }
+    }
+    /// Derivative at the current state.
+    pub fn f(&self) -> &[f64; N] {
+        match &self.inner {
+            Inner::Dop(d) => d.f(),
+            Inner::Radau(r) => r.f(),
+        }
+    }
+    /// Start of the last accepted step.
+    pub fn t_old(&self) -> f64 {
+        match &self.inner {
+            Inner::Dop(d) => d.t_old(),
+            Inner::Radau(r) => r.t_old(),
+        }
+    }
+    /// Counters of both integrators together.
+    pub fn counters(&self) -> Counters {
+        self.retired
+            + match &self.inner {
+                Inner::Dop(d) => d.counters,
+                Inner::Radau(r) => r.counters,
+            }
+    }
+
+    /// Take one accepted step, never beyond `t_bound` nor longer than `h_max`.
+    ///
+    /// # Errors
+    /// [`crate::Error::StepSizeTooSmall`] when the step falls below round-off.
+    pub fn step(
+        &mut self,
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        t_bound: f64,
+        h_max: f64,
+    ) -> Result<()> {
+        if self.switch_pending {
+            self.switch_pending = false;
+            if let Inner::Dop(d) = &self.inner {
+                let r =
+                    Radau5::new(rhs, d.t(), *d.y(), self.rtol, self.atol)?.with_initial_step(d.h());
+                self.retired = d.counters;
+                self.switched_at = Some(d.t());
+                self.inner = Inner::Radau(Box::new(r));
+            }
+        }
+        match &mut self.inner {
+            Inner::Dop(d) => {
+                d.step(rhs, t_bound, h_max)?;
+                if self.method == Method::Auto {
+                    if d.h_lambda() > STIFF_H_LAMBDA {
+                        self.nonstiff = 0;
+                        self.stiff += 1;
+                        if self.stiff >= STIFF_STEPS {
+                            self.switch_pending = true;
+                        }
+                    } else {
+                        self.nonstiff += 1;
+                        if self.nonstiff >= NONSTIFF_RESET {
+                            self.stiff = 0;
+                        }
+                    }
+                }
+                Ok(())
+            }
+            Inner::Radau(r) => r.step(rhs, t_bound, h_max),
+        }
+    }
+
+    /// Make the dense output of the last accepted step available.
+    pub fn prepare_dense(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized)) -> bool {
+        match &mut self.inner {
+            Inner::Dop(d) => d.prepare_dense(rhs),
+            Inner::Radau(r) => r.prepare_dense(rhs),
+        }
+    }
+
+    /// Dense output at `t` in `[t_old, t]` of the last accepted step.
+    pub fn interpolate(&self, t: f64) -> [f64; N] {
+        match &self.inner {
+            Inner::Dop(d) => d.interpolate(t),
+            Inner::Radau(r) => r.interpolate(t),
+        }
+    }
+}
+
+impl<const N: usize> Stepper<N> for AutoStepper<N> {
+    fn t(&self) -> f64 {
+        Self::t(self)
+    }
+    fn y(&self) -> &[f64; N] {
+        Self::y(self)
+    }
+    fn f(&self) -> &[f64; N] {
+        Self::f(self)
+    }
+    fn t_old(&self) -> f64 {
+        Self::t_old(self)
+    }
+    fn step(&mut self, rhs: &mut dyn OdeRhs<N>, t_bound: f64, h_max: f64) -> Result<()> {
+        Self::step(self, rhs, t_bound, h_max)
+    }
+    fn prepare_dense(&mut self, rhs: &mut dyn OdeRhs<N>) -> bool {
+        Self::prepare_dense(self, rhs)
+    }
+    fn interpolate(&self, t: f64) -> [f64; N] {
+        Self::interpolate(self, t)
+    }
+    fn counters(&self) -> Counters {
+        Self::counters(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Asymptotic, Rigid};
+    use crate::solve::{run, Output, SolveOptions, StopReason};
+    use crate::Preset;
+
+    /// A non-stiff problem never switches, and `Auto` is DOP853 bit for bit.
+    #[test]
+    fn non_stiff_problem_stays_with_dop853_bit_for_bit() {
+        let mut rhs = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = y[1];
+            dy[1] = -y[0];
+            true
+        };
+        let mut a =
+            AutoStepper::new(Method::Auto, &mut rhs, 0.0, [1.0, 0.0], 1e-10, 1e-12).unwrap();
+        let mut d = Dop853::new(&mut rhs, 0.0, [1.0, 0.0], 1e-10, 1e-12).unwrap();
+        while a.t() < 50.0 {
+            a.step(&mut rhs, 50.0, f64::INFINITY).unwrap();
+            d.step(&mut rhs, 50.0, f64::INFINITY).unwrap();
+            assert_eq!(a.y(), d.y());
+        }
+        assert_eq!(a.switched_at(), None);
+        assert!(!a.is_implicit());
+        assert_eq!(a.counters(), d.counters);
+    }
+
+    /// Overdamped sedimentation on a rigid wall (`Delta'' = -xi Delta' /
+    /// Delta^(3/2) - 1`, xi = 100): `Auto` detects the stiffness, switches to
+    /// RADAU5, reaches T = 1e4 in a few thousand steps and follows the
+    /// corrected overdamped law (see the RADAU5 tests) through the switch;
+    /// the dense output is continuous across it. Driven through `dyn Stepper`.
+    #[test]
+    fn stiff_problem_switches_to_radau5_and_keeps_the_dense_output_continuous() {
+        let xi = 100.0;
+        let mut rhs = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = y[1];
+            dy[1] = -xi * y[1] / (y[0] * y[0].sqrt()) - 1.0;
+            y[0] > 0.0
+        };
+        let exact = |t: f64| {
+            let u = 1.0 + t / (2.0 * xi);
+            (u + (1.0 - u.powi(-3)) / (2.0 * xi * xi)).powi(-2)
+        };
+        let mut auto =
+            AutoStepper::new(Method::Auto, &mut rhs, 0.0, [1.0, -1.0 / xi], 1e-10, 1e-14).unwrap();
+        let s: &mut dyn Stepper<2> = &mut auto;
+        let mut prev_y = [1.0, -1.0 / xi];
+        let mut max_err: f64 = 0.0;
+        while s.t() < 1e4 {
+            s.step(&mut rhs, 1e4, f64::INFINITY).unwrap();
+            assert!(s.prepare_dense(&mut rhs));
+            let y_start = s.interpolate(s.t_old());
+            assert!(
+                (y_start[0] / prev_y[0] - 1.0).abs() < 1e-12,
+                "dense output jumps at t = {}",
+                s.t_old()
+            );
+            prev_y = *s.y();
+            max_err = max_err.max((s.y()[0] / exact(s.t()) - 1.0).abs());
+        }
+        let c = s.counters();
+        let t_switch = auto.switched_at().expect("stiffness detected");
+        assert!(auto.is_implicit());
+        assert!(t_switch > 0.0 && t_switch < 100.0, "switched at {t_switch}");
+        assert!(c.steps < 5000 && c.jac_evals > 0, "{c:?}");
+        assert!(max_err < 1e-6, "relative error {max_err:e}");
+    }
+
+    /// Driver level: the rigid-wall Fig. 2 case (xi = 0.1, alpha = pi/4), which
+    /// DOP853 alone cannot finish in 2e6 steps, ends at T = 100 with `Auto`, and
+    /// its late-time sedimentation follows the overdamped law of Appendix A,
+    /// `d(Delta^(-1/2))/dT = cos(alpha) / (2 xi)`, sampled through the RADAU5
+    /// dense output at T = 90 and 100.
+    #[test]
+    fn rigid_fig2_finishes_and_follows_the_overdamped_law() {
+        let case = Preset::Fig2.case();
+        let opts = SolveOptions {
+            t_end: case.t_end,
+            output: Output::Times(vec![90.0, 95.0, 100.0]),
+            ..Default::default()
+        };
+        let r = run(&Rigid::new(case.params), case.initial, &opts).unwrap();
+        let tr = &r.trajectory;
+        assert!(
+            matches!(tr.stop.reason, StopReason::EndTime),
+            "{:?}",
+            tr.stop
+        );
+        assert!(
+            tr.stats.steps < 20_000 && tr.stats.jac_evals > 0,
+            "{:?}",
+            tr.stats
+        );
+        let inv_sqrt = |i: usize| tr.samples[i].state.delta.powf(-0.5);
+        let slope = (inv_sqrt(2) - inv_sqrt(0)) / 10.0;
+        let expected = case.params.alpha().cos() / (2.0 * case.params.xi());
+        assert!(
+            (slope / expected - 1.0).abs() < 1e-6,
+            "slope {slope} vs {expected}"
+        );
+    }
+
+    /// Driver level: the non-stiff presets (asymptotic model: Fig. 4 and
+    /// Fig. 5 slow, crash at the singular height; Fig. 2, oscillations) give
+    /// the same trajectory with `Auto` as with DOP853 alone, bit for bit.
+    #[test]
+    fn non_stiff_presets_are_unchanged_by_auto() {
+        for preset in [Preset::Fig4, Preset::Fig5Slow, Preset::Fig2] {
+            let case = preset.case();
+            let model = Asymptotic::new(case.params);
+            let opts = |method| SolveOptions {
+                t_end: case.t_end,
+                output: Output::Uniform(101),
+                method,
+                ..Default::default()
+            };
+            let a = run(&model, case.initial, &opts(Method::Auto)).unwrap();
+            let d = run(&model, case.initial, &opts(Method::Dop853)).unwrap();
+            assert_eq!(a.trajectory, d.trajectory, "{}", preset.name());
+            assert_eq!(a.trajectory.stats.jac_evals, 0);
+        }
+    }
+
+    /// Driver level with RADAU5 throughout: the Fig. 4 crash at the normal
+    /// singular height is found at the same time as with DOP853 (to 1e-10),
+    /// and the uniformly sampled rigid-wall Fig. 5 trajectory (stiff late
+    /// sedimentation) agrees with DOP853's samples to the accuracy of the
+    /// RADAU5 dense output (`0.1 rtol^(2/3)` ~ 2e-8 at rtol = 1e-10).
+    #[test]
+    fn radau5_in_the_driver_finds_the_same_events_and_samples() {
+        let case = Preset::Fig4.case();
+        let model = Asymptotic::new(case.params);
+        let opts = |method, output| SolveOptions {
+            t_end: case.t_end,
+            output,
+            method,
+            ..Default::default()
+        };
+        let r = run(
+            &model,
+            case.initial,
+            &opts(Method::Radau5, Output::EndsOnly),
+        )
+        .unwrap();
+        let d = run(
+            &model,
+            case.initial,
+            &opts(Method::Dop853, Output::EndsOnly),
+        )
+        .unwrap();
+        assert_eq!(r.trajectory.stop.reason.name(), "singularity");
+        assert_eq!(r.trajectory.stop.reason, d.trajectory.stop.reason);
+        assert!((r.trajectory.stop.t - d.trajectory.stop.t).abs() < 1e-10);
+
+        let case = Preset::Fig5Slow.case();
+        let model = Rigid::new(case.params);
+        let opts = |method| SolveOptions {
+            t_end: case.t_end,
+            output: Output::Uniform(51),
+            method,
+            ..Default::default()
+        };
+        let r = run(&model, case.initial, &opts(Method::Radau5)).unwrap();
+        let d = run(&model, case.initial, &opts(Method::Dop853)).unwrap();
+        assert_eq!(r.trajectory.samples.len(), d.trajectory.samples.len());
+        let mut max_rel: f64 = 0.0;
+        for (a, b) in r.trajectory.samples.iter().zip(&d.trajectory.samples) {
+            assert_eq!(a.t, b.t);
+            max_rel = max_rel.max((a.state.delta / b.state.delta - 1.0).abs());
+            max_rel = max_rel.max((a.state.x_g - b.state.x_g).abs() / b.state.x_g.abs().max(1.0));
+        }
+        assert!(max_rel < 1e-7, "max relative sample difference {max_rel:e}");
+        assert!(
+            r.trajectory.stats.steps * 20 < d.trajectory.stats.steps,
+            "{:?} vs {:?}",
+            r.trajectory.stats,
+            d.trajectory.stats
+        );
+    }
+}
