@@ -28,6 +28,7 @@ ATOL_FACTOR = 1e-2  # atol = rtol * 1e-2
 REF_RTOL = 1e-13
 SCIPY_METHODS = ["DOP853", "Radau", "LSODA"]
 CVODE_METHODS = ["bdf", "adams"]
+SOFTLUB_METHODS = ["auto", "dop853", "radau5"]  # SolveOptions::method; auto is the default
 # Equal-accuracy targets: the cheapest run of each tool whose error is below.
 TARGETS = [1e-5, 1e-7, 1e-9]
 SPEEDUP_VS_SCIPY = 300.0
@@ -44,14 +45,20 @@ def cvode_jobs(problems, rtols, methods, min_time):
     return "\n".join(lines) + "\n"
 
 
+def run_diffsol(exe, problems, rtols, min_time=0.05):
+    """diffsol's Tsit5 through bench/peers/diffsol (same job lines as CVODE)."""
+    return run_cvode(exe, problems, rtols, ["tsit45"], min_time)
+
+
 def run_cvode(exe, problems, rtols, methods=CVODE_METHODS, min_time=0.05):
     out = subprocess.run([exe], input=cvode_jobs(problems, rtols, methods, min_time),
                          capture_output=True, text=True, check=True).stdout
     return [json.loads(line) for line in out.splitlines()]
 
 
-def run_softlub(exe, problems, rtols, min_time=0.05, rhs_cost=False):
-    args = [exe, "--rtols", ",".join(repr(r) for r in rtols), "--atol-factor",
+def run_softlub(exe, problems, rtols, min_time=0.05, rhs_cost=False, methods=SOFTLUB_METHODS):
+    args = [exe, "--rtols", ",".join(repr(r) for r in rtols), "--methods", ",".join(methods),
+            "--atol-factor",
             repr(ATOL_FACTOR), "--min-time", repr(min_time),
             "--problems", ",".join(p.name for p in problems)]
     if rhs_cost:
@@ -124,6 +131,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cvode", required=True)
     ap.add_argument("--softlub", required=True)
+    ap.add_argument("--diffsol", help="bench/peers/diffsol binary (optional row)")
     ap.add_argument("--rounds", type=int, default=int(os.environ.get("PEERS_ROUNDS", 3)))
     ap.add_argument("--out")
     ap.add_argument("--problems", help="comma-separated subset (default: all)")
@@ -139,7 +147,8 @@ def main():
     #    at 1e-13 and CVODE Adams at 1e-12 (its BDF is far slower there).
     log("references ...")
     refs, xcheck = {}, []
-    sl_ref = {r["problem"]: r for r in run_softlub(args.softlub, problems, [REF_RTOL], 0.0)}
+    sl_ref = {r["problem"]: r for r in run_softlub(args.softlub, problems, [REF_RTOL], 0.0,
+                                                   methods=["auto"])}
     cv_ref = {r["problem"]: r for r in run_cvode(args.cvode, problems, [1e-12], ["adams"], 0.0)}
     for p in problems:
         r = scipy_runner.run(p, "DOP853", REF_RTOL, REF_RTOL * ATOL_FACTOR)
@@ -168,6 +177,10 @@ def main():
         log("  cvode ...")
         for r in run_cvode(args.cvode, problems, RTOLS):
             results.setdefault(key(r), []).append(r)
+        if args.diffsol:
+            log("  diffsol ...")
+            for r in run_diffsol(args.diffsol, problems, RTOLS):
+                results.setdefault(key(r), []).append(r)
         log("  softlub ...")
         for r in run_softlub(args.softlub, problems, RTOLS, rhs_cost=(rnd == 0)):
             results.setdefault(key(r), []).append(r)
@@ -179,14 +192,17 @@ def main():
         r["rounds"] = len(rs)
         merged[k] = r
         if r.get("rhs_ns"):
-            rhs_ns[r["problem"]] = r["rhs_ns"]
+            rhs_ns[r["problem"]] = (r["rhs_ns"], r["rhs_latency_ns"])
 
     # 3. Report.
     tools = ([("scipy", m) for m in SCIPY_METHODS] + [("cvode", m) for m in CVODE_METHODS]
-             + [("softlub", "dop853")])
+             + ([("diffsol", "tsit45")] if args.diffsol else [])
+             + [("softlub", m) for m in SOFTLUB_METHODS])
     label = {("scipy", m): "SciPy " + m for m in SCIPY_METHODS}
     label.update({("cvode", "bdf"): "CVODE BDF", ("cvode", "adams"): "CVODE Adams",
-                  ("softlub", "dop853"): "softlub DOP853"})
+                  ("diffsol", "tsit45"): "diffsol Tsit5",
+                  ("softlub", "auto"): "**softlub auto** (default)",
+                  ("softlub", "dop853"): "softlub DOP853", ("softlub", "radau5"): "softlub Radau5"})
     out = []
     w = out.append
     w(f"Machine: {machine()}.  ")
@@ -197,7 +213,7 @@ def main():
     w("")
     w("### Per trajectory, matched tolerances (atol = rtol x 1e-2)")
     w("")
-    w("`speed-up` = that tool's time / softlub's time at the same rtol (> 1: softlub "
+    w("`speed-up` = that tool's time / softlub auto's time at the same rtol (> 1: softlub "
       "faster). `err`: final-state error (runs to t_end) or arrival-time error "
       "(singular stops) against the reference. FAIL = the tool returned no "
       "trajectory; WRONG STOP = it stopped for another reason than the reference.")
@@ -209,7 +225,7 @@ def main():
         ref = refs[p.name]
         for rtol in RTOLS:
             rt = float("%.3e" % rtol)
-            sl = merged.get((p.name, "softlub", "dop853", rt))
+            sl = merged.get((p.name, "softlub", "auto", rt))
             for t in tools:
                 r = merged.get((p.name, t[0], t[1], rt))
                 if r is None:
@@ -237,12 +253,12 @@ def main():
     w("### Equal accuracy: cheapest run reaching each error target")
     w("")
     w(f"For each target error, the fastest run (over the rtols above) of each tool whose "
-      f"error is at most the target. Targets of issue 7: softlub >= {SPEEDUP_VS_SCIPY:.0f}x "
+      f"error is at most the target (softlub: its default method, auto). Targets of issue 7: softlub >= {SPEEDUP_VS_SCIPY:.0f}x "
       "faster than the fastest SciPy method, and no slower than the faster CVODE method.")
     w("")
     w("| problem | target err | softlub | fastest SciPy | speed-up | fastest CVODE | "
-      "speed-up | targets |")
-    w("|---|---|---|---|---|---|---|---|")
+      "speed-up | diffsol Tsit5 | speed-up | targets |")
+    w("|---|---|---|---|---|---|---|---|---|---|")
     missed = []
     for p in problems:
         for target in TARGETS:
@@ -251,11 +267,12 @@ def main():
                          if name == p.name and tool_filter(t) and e is not None
                          and tm is not None and e <= target]
                 return min(cands) if cands else None
-            s = best(lambda t: t[0] == "softlub")
+            s = best(lambda t: t == ("softlub", "auto"))
             sp = best(lambda t: t[0] == "scipy")
             cv = best(lambda t: t[0] == "cvode")
+            ds = best(lambda t: t[0] == "diffsol")
             if s is None:
-                w(f"| {p.name} | {target:.0e} | not reached | - | - | - | - | MISSED (softlub "
+                w(f"| {p.name} | {target:.0e} | not reached | - | - | - | - | - | - | MISSED (softlub "
                   f"does not reach this error at rtol >= {RTOLS[-1]:.0e}) |")
                 missed.append(f"{p.name} @ {target:.0e}: softlub does not reach it")
                 continue
@@ -272,6 +289,10 @@ def main():
                 if not ok:
                     missed.append(f"{p.name} @ {target:.0e}: {su:.1f}x vs {name} "
                                   f"(target {need:.0f}x)")
+            if ds is None:
+                cells += ["not reached" if args.diffsol else "-", "-"]
+            else:
+                cells += [fmt_time(ds[0]), "%.1fx" % (ds[0] / s[0])]
             w(f"| {p.name} | {target:.0e} | {fmt_time(s[0])} | {' | '.join(cells)} | "
               f"{', '.join(verdict)} |")
     w("")
@@ -287,27 +308,33 @@ def main():
     w("")
     w("### softlub: cost per RHS evaluation against the whole trajectory (rtol 1e-8)")
     w("")
-    w("`RHS share` = (RHS evaluations x cost of one evaluation, measured alone in a "
-      "tight loop) / time per trajectory; `overhead` = 1 - share, the time spent in "
-      "the integrator, event handling and driver. Target (asymptotic model): "
-      "overhead <= 30 %.")
+    w("One RHS evaluation (`Model::derivative`) timed alone in a tight loop, two ways: "
+      "`thr` = independent calls (the CPU overlaps them: a lower bound), `lat` = each "
+      "call fed by the previous one's output, as Runge-Kutta stages are (what the "
+      "integrator pays). `RHS share` = RHS evaluations x cost / time per trajectory; "
+      "`overhead` = 1 - share = integrator, Jacobians and LU (Radau5), events, driver. "
+      "Target (asymptotic model): overhead <= 30 %, judged on the latency figure.")
     w("")
-    w("| problem | ns / RHS | RHS evals | time / trajectory | RHS share | overhead | target |")
-    w("|---|---|---|---|---|---|---|")
+    w("| problem | method | ns/RHS thr | ns/RHS lat | RHS evals | time / trajectory | "
+      "RHS share (thr / lat) | overhead (lat) | target |")
+    w("|---|---|---|---|---|---|---|---|---|")
     for p in problems:
-        r = merged.get((p.name, "softlub", "dop853", 1e-8))
-        if not r or not r.get("ok") or p.name not in rhs_ns:
-            continue
-        share = rhs_ns[p.name] * 1e-9 * r["rhs_evals"] / r["time_s"]
-        over = 1 - share
-        tgt = "-" if p.model == "rigid" or p.kappa == 0 else ("met" if over <= 0.30 else "MISSED")
-        w(f"| {p.name} | {rhs_ns[p.name]:.1f} | {r['rhs_evals']} | {fmt_time(r['time_s'])} | "
-          f"{share:.0%} | {over:.0%} | {tgt} |")
+        for m in ("auto", "dop853"):
+            r = merged.get((p.name, "softlub", m, 1e-8))
+            if not r or not r.get("ok") or p.name not in rhs_ns:
+                continue
+            thr, lat = rhs_ns[p.name]
+            s_thr = thr * 1e-9 * r["rhs_evals"] / r["time_s"]
+            s_lat = lat * 1e-9 * r["rhs_evals"] / r["time_s"]
+            over = 1 - s_lat
+            tgt = "-" if p.kappa == 0 else ("met" if over <= 0.30 else "MISSED")
+            w(f"| {p.name} | {m} | {thr:.1f} | {lat:.1f} | {r['rhs_evals']} | "
+              f"{fmt_time(r['time_s'])} | {s_thr:.0%} / {s_lat:.0%} | {over:.0%} | {tgt} |")
 
     w("")
     w("### Reference solutions and their cross-check")
     w("")
-    w("Difference of softlub (rtol 1e-13) and CVODE Adams (rtol 1e-12) from the "
+    w("Difference of softlub auto (rtol 1e-13) and CVODE Adams (rtol 1e-12) from the "
       "reference, in the error measure above.")
     w("")
     w("| problem | reference | stop | stop / arrival time | softlub 1e-13 | CVODE Adams 1e-12 |")

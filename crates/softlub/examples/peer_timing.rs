@@ -3,18 +3,20 @@
 //! ```text
 //! cargo run --release --example peer_timing -- \
 //!     --problems fig2,fig5-fast:rigid --rtols 1e-6,1e-8 [--atol-factor 1e-2] \
-//!     [--min-time 0.05] [--rhs-cost]
+//!     [--methods auto,dop853,radau5] [--min-time 0.05] [--rhs-cost]
 //! ```
 //!
 //! A problem is a preset name (asymptotic model, Eq. (tdirect)) or
-//! `preset:rigid` (the rigid-wall model of Appendix A). For each problem and
-//! rtol it prints one JSON line: the stop (reason, time, state), the solver
+//! `preset:rigid` (the rigid-wall model of Appendix A). For each problem,
+//! rtol and method (`SolveOptions::method`, default `auto`) it prints one JSON line: the stop (reason, time, state), the solver
 //! statistics and the mean wall time per trajectory over repeated runs lasting
 //! at least `--min-time` seconds (`Output::EndsOnly`, atol = rtol x
 //! atol-factor). With `--rhs-cost` each line also carries `rhs_ns`, the cost of
-//! one evaluation of the model's state derivative alone, timed in a tight loop.
+//! one evaluation of the model's state derivative alone, timed in a tight loop
+//! of independent calls, and `rhs_latency_ns`, the same with each call
+//! depending on the previous one (as Runge–Kutta stages do).
 use softlub::model::{Asymptotic, Model, Rigid};
-use softlub::solve::{run, Block, Output, SolveOptions, StopReason};
+use softlub::solve::{run, Block, Method, Output, SolveOptions, StopReason};
 use softlub::Preset;
 use std::hint::black_box;
 use std::time::Instant;
@@ -25,6 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut atol_factor = 1e-2;
     let mut min_time = 0.05;
     let mut rhs_cost = false;
+    let mut methods = String::from("auto");
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut val = || args.next().ok_or(format!("{a} needs a value"));
@@ -33,10 +36,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "--rtols" => rtols = val()?,
             "--atol-factor" => atol_factor = val()?.parse()?,
             "--min-time" => min_time = val()?.parse()?,
+            "--methods" => methods = val()?,
             "--rhs-cost" => rhs_cost = true,
             _ => return Err(format!("unknown argument {a}").into()),
         }
     }
+    let methods: Vec<(&str, Method)> = methods
+        .split(',')
+        .map(|m| match m {
+            "auto" => Ok(("auto", Method::Auto)),
+            "dop853" => Ok(("dop853", Method::Dop853)),
+            "radau5" => Ok(("radau5", Method::Radau5)),
+            _ => Err(format!("unknown method {m} (auto, dop853, radau5)")),
+        })
+        .collect::<Result<_, _>>()?;
     let rtols: Vec<f64> = rtols.split(',').map(str::parse).collect::<Result<_, _>>()?;
     for name in problems.split(',') {
         let (preset, rigid) = match name.strip_suffix(":rigid") {
@@ -52,13 +65,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 &Rigid::new(case.params),
                 &case,
                 &rtols,
+                &methods,
                 atol_factor,
                 min_time,
                 rhs_cost,
             )?;
         } else {
             let m = Asymptotic::new(case.params);
-            problem(name, &m, &case, &rtols, atol_factor, min_time, rhs_cost)?;
+            problem(
+                name,
+                &m,
+                &case,
+                &rtols,
+                &methods,
+                atol_factor,
+                min_time,
+                rhs_cost,
+            )?;
         }
     }
     Ok(())
@@ -70,14 +93,19 @@ fn problem<M: Model>(
     model: &M,
     case: &softlub::Case,
     rtols: &[f64],
+    methods: &[(&str, Method)],
     atol_factor: f64,
     min_time: f64,
     rhs_cost: bool,
 ) -> Result<(), Box<dyn std::error::Error>> {
     let rhs_ns = rhs_cost.then(|| rhs_cost_ns(model, case.initial.state().to_array()));
     {
-        for &rtol in rtols {
+        for (&rtol, &(method_name, method)) in rtols
+            .iter()
+            .flat_map(|r| methods.iter().map(move |m| (r, m)))
+        {
             let opts = SolveOptions {
+                method,
                 t_end: case.t_end,
                 rtol,
                 atol: rtol * atol_factor,
@@ -85,13 +113,14 @@ fn problem<M: Model>(
                 ..Default::default()
             };
             let mut line = serde_json::json!({
-                "tool": "softlub", "method": "dop853", "problem": name,
+                "tool": "softlub", "method": method_name, "problem": name,
                 "rtol": rtol, "atol": opts.atol,
                 "params": [case.params.alpha(), case.params.xi(), case.params.kappa(),
                            case.params.epsilon(), case.t_end],
             });
-            if let Some(ns) = rhs_ns {
-                line["rhs_ns"] = ns.into();
+            if let Some((thr, lat)) = rhs_ns {
+                line["rhs_ns"] = thr.into();
+                line["rhs_latency_ns"] = lat.into();
             }
             let start = Instant::now();
             let mut reps = 0u32;
@@ -121,6 +150,7 @@ fn problem<M: Model>(
                         } => "singularity_tangential",
                         StopReason::Contact { .. } => "contact",
                         StopReason::LubricationLost { .. } => "lubrication_lost",
+                        StopReason::BlowUp { .. } => "blow_up",
                     };
                     line["ok"] = true.into();
                     line["stop"] = stop.into();
@@ -140,13 +170,18 @@ fn problem<M: Model>(
     Ok(())
 }
 
-/// Nanoseconds per call of `Model::derivative` alone, over slightly varied
-/// states (so that nothing is hoisted out of the loop).
-fn rhs_cost_ns<M: Model>(model: &M, y0: [f64; 6]) -> f64 {
+/// Nanoseconds per call of `Model::derivative` alone: `(throughput, latency)`.
+///
+/// Throughput: independent calls over slightly varied states, which the CPU
+/// overlaps. Latency: each call's input depends on the previous call's output
+/// (through a multiply by an opaque zero), as the stages of a Runge–Kutta step
+/// do; this is the cost the integrator actually pays per evaluation.
+fn rhs_cost_ns<M: Model>(model: &M, y0: [f64; 6]) -> (f64, f64) {
     let mut y = y0;
     let mut dy = [0.0; 6];
     let n = 2_000_000u32;
-    let mut best = f64::INFINITY;
+    let (mut thr, mut lat) = (f64::INFINITY, f64::INFINITY);
+    let zero = black_box(0.0);
     for _ in 0..5 {
         let start = Instant::now();
         for i in 0..n {
@@ -154,7 +189,16 @@ fn rhs_cost_ns<M: Model>(model: &M, y0: [f64; 6]) -> f64 {
             model.derivative(black_box(&y), &mut dy);
             black_box(&dy);
         }
-        best = best.min(start.elapsed().as_secs_f64() * 1e9 / f64::from(n));
+        thr = thr.min(start.elapsed().as_secs_f64() * 1e9 / f64::from(n));
+        y = y0;
+        let start = Instant::now();
+        for _ in 0..n {
+            model.derivative(&y, &mut dy);
+            y[0] = y0[0] + zero * dy[3];
+            y[3] = y0[3] + zero * dy[5];
+        }
+        black_box(&y);
+        lat = lat.min(start.elapsed().as_secs_f64() * 1e9 / f64::from(n));
     }
-    best
+    (thr, lat)
 }
