@@ -29,10 +29,12 @@ def run(problem, method, rtol, atol, repeats=1):
         t0 = time.perf_counter()
         try:
             with warnings.catch_warnings():
-                warnings.simplefilter("error")  # overflow/invalid are failures too
+                # Overflow in a rejected trial step is harmless (the step is
+                # retried); a non-finite result is caught below.
+                warnings.simplefilter("ignore", RuntimeWarning)
                 sol = solve_ivp(counted, (0.0, problem.t_end), problem.y0, method=method,
                                 rtol=rtol, atol=atol, events=gs)
-        except (ValueError, ArithmeticError, RuntimeWarning) as e:
+        except (ValueError, ArithmeticError) as e:
             times.append(time.perf_counter() - t0)
             out.update(ok=False, error=f"{type(e).__name__}: {e}", rhs_evals=nfev[0])
             break
@@ -46,6 +48,9 @@ def run(problem, method, rtol, atol, repeats=1):
             for name, te, ye in zip(names, sol.t_events, sol.y_events):
                 if len(te):
                     stop, t, y = name, float(te[0]), ye[0]
+        if not np.all(np.isfinite(y)):
+            out.update(ok=False, error=f"non-finite state at t = {t}", rhs_evals=nfev[0])
+            break
         # nfev counted here includes the Jacobian's finite differences
         # (Radau, LSODA), like CVODE's counts; sol.nfev does not for Radau.
         out.update(ok=True, stop=stop, t=t, y=[float(v) for v in np.asarray(y)],

@@ -109,7 +109,7 @@ fn main() {
         } else {
             &["contact", "lubrication_lost"]
         };
-        let problem = OdeBuilder::<M>::new()
+        let mut problem = OdeBuilder::<M>::new()
             .rtol(rtol)
             .atol([atol; 6])
             .rhs(move |x: &[f64], _p: &[f64], _t: f64, y: &mut [f64]| {
@@ -126,6 +126,8 @@ fn main() {
             )
             .build()
             .expect("problem");
+        // diffsol's default cap is 5000 steps; use the same cap as for CVODE.
+        problem.ode_options.max_number_timesteps = MAX_STEPS;
         let start = Instant::now();
         let mut reps = 0u32;
         let (result, nfe, nsteps) = loop {
