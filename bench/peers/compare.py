@@ -149,6 +149,12 @@ def main():
     refs, xcheck = {}, []
     sl_ref = {r["problem"]: r for r in run_softlub(args.softlub, problems, [REF_RTOL], 0.0,
                                                    methods=["auto"])}
+    for p in problems:  # problem.py mirrors Preset::case(): check it still does
+        a, xi, k, eps, t_end = sl_ref[p.name]["params"]
+        want = (p.alpha, p.xi, p.eps, p.t_end) + ((p.kappa,) if p.model == "asymptotic" else ())
+        got = (a, xi, eps, t_end) + ((k,) if p.model == "asymptotic" else ())
+        if any(abs(x - y) > 1e-15 * max(1.0, abs(y)) for x, y in zip(want, got)):
+            sys.exit(f"{p.name}: problem.py {want} differs from softlub's Preset::case() {got}")
     cv_ref = {r["problem"]: r for r in run_cvode(args.cvode, problems, [1e-12], ["adams"], 0.0)}
     for p in problems:
         r = scipy_runner.run(p, "DOP853", REF_RTOL, REF_RTOL * ATOL_FACTOR)
@@ -208,7 +214,7 @@ def main():
     w(f"Machine: {machine()}.  ")
     w(f"Date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; {args.rounds} rounds, "
       "tools interleaved in each round; time = median over rounds of the mean wall "
-      "time per trajectory (SciPy: one trajectory per round; CVODE and softlub: "
+      "time per trajectory (SciPy: one trajectory per round; CVODE, diffsol and softlub: "
       "repeated for >= 50 ms per round).")
     w("")
     w("### Per trajectory, matched tolerances (atol = rtol x 1e-2)")

@@ -41,7 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             _ => return Err(format!("unknown argument {a}").into()),
         }
     }
-    let methods: Vec<(&str, Method)> = methods
+    let methods: Vec<(&'static str, Method)> = methods
         .split(',')
         .map(|m| match m {
             "auto" => Ok(("auto", Method::Auto)),
@@ -51,6 +51,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         })
         .collect::<Result<_, _>>()?;
     let rtols: Vec<f64> = rtols.split(',').map(str::parse).collect::<Result<_, _>>()?;
+    let cfg = Config {
+        rtols,
+        methods,
+        atol_factor,
+        min_time,
+        rhs_cost,
+    };
     for name in problems.split(',') {
         let (preset, rigid) = match name.strip_suffix(":rigid") {
             Some(p) => (p, true),
@@ -60,44 +67,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let case = preset.case();
         // Concrete model types (static dispatch), as a user would call `run`.
         if rigid {
-            problem(
-                name,
-                &Rigid::new(case.params),
-                &case,
-                &rtols,
-                &methods,
-                atol_factor,
-                min_time,
-                rhs_cost,
-            )?;
+            problem(name, &Rigid::new(case.params), &case, &cfg)?;
         } else {
             let m = Asymptotic::new(case.params);
-            problem(
-                name,
-                &m,
-                &case,
-                &rtols,
-                &methods,
-                atol_factor,
-                min_time,
-                rhs_cost,
-            )?;
+            problem(name, &m, &case, &cfg)?;
         }
     }
     Ok(())
 }
 
-/// Time one problem at each rtol and print its JSON lines.
+/// Command-line settings shared by every problem.
+struct Config {
+    rtols: Vec<f64>,
+    methods: Vec<(&'static str, Method)>,
+    atol_factor: f64,
+    min_time: f64,
+    rhs_cost: bool,
+}
+
+/// Time one problem at each rtol and method and print its JSON lines.
 fn problem<M: Model>(
     name: &str,
     model: &M,
     case: &softlub::Case,
-    rtols: &[f64],
-    methods: &[(&str, Method)],
-    atol_factor: f64,
-    min_time: f64,
-    rhs_cost: bool,
+    cfg: &Config,
 ) -> Result<(), Box<dyn std::error::Error>> {
+    let Config {
+        rtols,
+        methods,
+        atol_factor,
+        min_time,
+        rhs_cost,
+    } = cfg;
+    let (atol_factor, min_time) = (*atol_factor, *min_time);
     let rhs_ns = rhs_cost.then(|| rhs_cost_ns(model, case.initial.state().to_array()));
     {
         for (&rtol, &(method_name, method)) in rtols
