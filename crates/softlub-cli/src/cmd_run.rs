@@ -21,6 +21,10 @@ pub struct RunArgs {
     /// Print a JSON summary on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Draw the standard panels (Delta, X_G', Theta', m_z and deflection
+    /// diagnostics) to this .png or .svg file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
     /// Units of the `--out` trajectory: `dimensionless` (default) or `si`
     /// (seconds, metres, m/s, rad/s; needs a `[physical]` table in the config).
     #[arg(long, value_enum, default_value = "dimensionless")]
@@ -337,6 +341,9 @@ pub fn pressure_csv(r: &Run, times: Option<&[f64]>) -> String {
 
 /// Entry point of `softlub run`.
 pub fn run(a: &RunArgs) -> Result<()> {
+    if let Some(p) = &a.plot {
+        crate::plot::Format::from_path(p)?;
+    }
     let setup = a.params.setup()?;
     if a.snapshots.is_some() && setup.model != ModelChoice::Full {
         anyhow::bail!("--snapshots needs --model full (the ODE models have no pressure field)");
@@ -360,6 +367,13 @@ pub fn run(a: &RunArgs) -> Result<()> {
             path,
             pressure_csv(&r, a.pressure_times.as_deref()).as_bytes(),
         )?;
+    }
+    if let Some(path) = &a.plot {
+        let title = match setup.preset {
+            Some(p) => format!("softlub run --preset {}", p.name()),
+            None => "softlub run".to_string(),
+        };
+        crate::plot::save(&crate::panels::standard_figure(&title, &r), path)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary(&setup, &r))?);

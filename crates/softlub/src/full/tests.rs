@@ -289,14 +289,24 @@ fn snapshots_are_consistent_and_written() {
     };
     let fo = FullOptions {
         n_grid: 51,
-        snapshot_times: vec![0.0, 0.3],
+        // 0.1 + 0.2 != 0.3 in floating point: must still be one output time
+        snapshot_times: vec![0.0, 0.1 + 0.2, 0.5],
         ..FullOptions::default()
     };
+    let opts = SolveOptions {
+        output: Output::Times(vec![0.0, 0.3, 0.5]),
+        ..opts
+    };
     let r = run(&case.params, case.initial, &opts, &fo).unwrap();
-    assert_eq!(r.snapshots.len(), 2);
+    assert_eq!(r.snapshots.len(), 3);
     assert_eq!(r.trajectory.samples.len(), 3);
+    assert!(r.trajectory.stats.steps < 200, "{:?}", r.trajectory.stats);
     let sn = &r.snapshots[1];
-    assert_eq!(sn.t, 0.3);
+    assert!((sn.t - 0.3).abs() < 1e-15);
+    for i in 0..sn.s.len() {
+        let expect = r.trajectory.samples[1].state.delta + sn.s[i] * sn.s[i] + 0.1 * sn.p[i];
+        assert!((sn.h[i] - expect).abs() < 1e-12);
+    }
     assert!(sn.p.iter().all(|p| p.is_finite()));
     let dir = std::env::temp_dir().join(format!("softlub-full-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -304,7 +314,7 @@ fn snapshots_are_consistent_and_written() {
     write_snapshots_csv(&path, &r.snapshots).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.starts_with("t,s,p,h\n"));
-    assert_eq!(text.lines().count(), 1 + 2 * 51);
+    assert_eq!(text.lines().count(), 1 + 3 * 51);
     std::fs::remove_dir_all(&dir).unwrap();
     let e = FullOptions {
         snapshot_times: vec![1.0],
@@ -522,6 +532,12 @@ fn events_are_located() {
     // kappa = 0: min H = Delta
     assert!((st.state.delta - 1e-3).abs() < 1e-10, "{}", st.state.delta);
     assert!(st.t > 1.0 && st.t < 2.0, "{}", st.t);
+    // a gap of 1e-3 has a contact width of 0.03, below 5 spacings of this grid
+    assert!(r
+        .trajectory
+        .warnings
+        .iter()
+        .any(|w| w.code == "under_resolved"));
 
     let fast = Params::new(0.0, 10.0, 0.1, 0.1).unwrap();
     let s = State {
@@ -539,4 +555,273 @@ fn events_are_located() {
         .warnings
         .iter()
         .any(|w| w.code == "large_deflection"));
+}
+
+/// Physics notes §4: starting from an undeformed wall (`P = 0`) instead of the
+/// quasi-static pressure adds an O(kappa) initial layer (the pressure builds up
+/// over a time O(kappa), and the missing drag impulse is O(kappa)): the
+/// difference between the two starts halves when kappa halves.
+#[test]
+fn zero_initial_pressure_adds_an_order_kappa_layer() {
+    let s = State {
+        delta: 1.0,
+        x_g_dot: 1.0,
+        theta_dot: 0.5,
+        delta_dot: -0.3,
+        ..State::default()
+    };
+    let p0 = Params::new(FRAC_PI_4, 1.0, 0.0, 0.1).unwrap();
+    let mut diffs = Vec::new();
+    for kappa in [0.01, 0.005] {
+        let p = p0.with_kappa(kappa).unwrap();
+        let a = full_end(&p, s, 1.0, 201, InitialPressure::Zero)
+            .trajectory
+            .stop
+            .state;
+        let b = full_end(&p, s, 1.0, 201, InitialPressure::QuasiStatic)
+            .trajectory
+            .stop
+            .state;
+        diffs.push([(a.delta - b.delta).abs(), (a.theta_dot - b.theta_dot).abs()]);
+    }
+    for i in 0..2 {
+        let ratio = diffs[0][i] / diffs[1][i];
+        eprintln!(
+            "zero vs quasi-static start, component {i}: {:.3e} {:.3e}, ratio {ratio:.3}",
+            diffs[0][i], diffs[1][i]
+        );
+        assert!((ratio - 2.0).abs() < 0.2, "ratio {ratio}");
+    }
+}
+
+/// Exact similarity of the steady problem (and of its discretisation): with
+/// `Theta' = 0` the pressure is `P = W p(s; kappa W)` with `W = -X_G'`, so
+/// the drags at `(U, kappa)` are `U / U'` times those at `(U', kappa U / U')`.
+/// Checks the kappa-dependence of the nonlinear solve far from the
+/// perturbative regime (deflection ratio 6).
+#[test]
+fn steady_similarity_in_kappa_times_speed() {
+    let g = grid(401, 40.0);
+    let a = steady_forces(0.7, 1000.0, 0.0, 0.1, 0.1, &g).unwrap();
+    let b = steady_forces(0.7, 10.0, 0.0, 10.0, 0.1, &g).unwrap();
+    assert!(a.deflection_ratio > 1.0);
+    for (x, y) in [
+        (a.full.d_perp, b.full.d_perp),
+        (a.full.d_p_par, b.full.d_p_par),
+        (a.full.d_sigma_par, b.full.d_sigma_par),
+    ] {
+        assert!((x - 100.0 * y).abs() < 1e-9 * x.abs(), "{x} vs 100 x {y}");
+    }
+    // rolling without sliding (W = 0): no pressure, pure Couette shear (zerosig)
+    let c = steady_forces(0.7, 3.0, 3.0, 0.5, 0.1, &g).unwrap();
+    assert_eq!(c.full.d_perp, 0.0);
+    let exact = -PI * (0.2f64).sqrt() * 3.0 / 0.7f64.sqrt();
+    assert!((c.full.d_sigma_par - exact).abs() < 1e-4 * exact.abs());
+}
+
+/// Widening the domain at the same centre spacing (N - 1 proportional to
+/// asinh(L)) changes a Fig. 2 trajectory by far less than halving the
+/// spacing does: the far-field treatment makes L = 40 wide enough.
+#[test]
+fn fig2_trajectory_independent_of_domain_width() {
+    let case = crate::Preset::Fig2.case();
+    let opts = SolveOptions {
+        t_end: 1.0,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    let end = |n: usize, l: f64| {
+        let fo = FullOptions {
+            n_grid: n,
+            half_width: l,
+            rtol: Some(1e-10),
+            atol: Some(1e-12),
+            ..FullOptions::default()
+        };
+        run(&case.params, case.initial, &opts, &fo)
+            .unwrap()
+            .trajectory
+            .stop
+            .state
+    };
+    let (a, b, fine) = (end(201, 40.0), end(233, 80.0), end(401, 40.0));
+    for (x, y, z, name) in [
+        (a.delta, b.delta, fine.delta, "Delta"),
+        (a.delta_dot, b.delta_dot, fine.delta_dot, "Delta'"),
+        (a.x_g_dot, b.x_g_dot, fine.x_g_dot, "X_G'"),
+    ] {
+        assert!(
+            (x - y).abs() < 0.1 * (x - z).abs(),
+            "{name}: L change {}, N change {}",
+            x - y,
+            x - z
+        );
+    }
+}
+
+/// Invalid options are rejected with the field named.
+#[test]
+fn invalid_options_name_the_field() {
+    let cases: Vec<(FullOptions, &str)> = vec![
+        (
+            FullOptions {
+                n_grid: 5,
+                ..FullOptions::default()
+            },
+            "n_grid",
+        ),
+        (
+            FullOptions {
+                half_width: 1.0,
+                ..FullOptions::default()
+            },
+            "half_width",
+        ),
+        (
+            FullOptions {
+                core_width: 0.0,
+                ..FullOptions::default()
+            },
+            "core_width",
+        ),
+        (
+            FullOptions {
+                contact_gap: 0.0,
+                ..FullOptions::default()
+            },
+            "contact_gap",
+        ),
+        (
+            FullOptions {
+                rtol: Some(1.0),
+                ..FullOptions::default()
+            },
+            "rtol",
+        ),
+        (
+            FullOptions {
+                atol: Some(-1.0),
+                ..FullOptions::default()
+            },
+            "atol",
+        ),
+        (
+            FullOptions {
+                snapshot_times: vec![2.0, 1.0],
+                ..FullOptions::default()
+            },
+            "snapshot time",
+        ),
+    ];
+    let case = crate::Preset::Fig2.case();
+    let opts = SolveOptions {
+        t_end: 5.0,
+        ..SolveOptions::default()
+    };
+    for (fo, field) in cases {
+        let e = run(&case.params, case.initial, &opts, &fo).unwrap_err();
+        assert!(
+            e.to_string().starts_with(&format!("invalid {field} = ")),
+            "{e}"
+        );
+    }
+    let e = steady_forces(1.0, f64::NAN, 0.0, 0.1, 0.1, &GridOptions::default()).unwrap_err();
+    assert!(e.to_string().starts_with("invalid x_dot = "), "{e}");
+    let e = steady_forces(1.0, 1.0, 0.0, -0.1, 0.1, &GridOptions::default()).unwrap_err();
+    assert!(e.to_string().starts_with("invalid kappa = "), "{e}");
+}
+
+/// The terminal sliding state: at small kappa it tends to Eqs. (ssh), (ssv);
+/// at Fig. 7's kappa = 0.1 it is the end state of the full dynamics.
+#[test]
+fn terminal_sliding_state() {
+    let g = grid(401, 40.0);
+    let fig7 = crate::Preset::Fig7.case().params;
+    let mut rel = Vec::new();
+    for k in [1e-4, 1e-3] {
+        let t = terminal_sliding(&fig7.with_kappa(k).unwrap(), &g).unwrap();
+        eprintln!("kappa {k}: {t:?}");
+        rel.push((t.delta / t.asymptotic_delta - 1.0).abs());
+        assert!((t.x_dot / t.asymptotic_x_dot - 1.0).abs() < 0.05, "{t:?}");
+    }
+    assert!(rel[0] < 0.05 && rel[0] < rel[1], "{rel:?}");
+    let t = terminal_sliding(&fig7, &g).unwrap();
+    eprintln!("kappa 0.1: {t:?}");
+    assert!((t.delta - 0.2433).abs() < 1e-3, "{t:?}");
+    assert!((t.x_dot - 1.6432).abs() < 1e-3, "{t:?}");
+    assert!((t.theta_dot + 0.0810).abs() < 1e-3, "{t:?}");
+}
+
+/// Samples are interpolated (cubic Hermite) between steps when kappa > 0;
+/// they agree with runs that stop exactly at those times.
+#[test]
+fn interpolated_samples_match_exact_stops() {
+    let case = crate::Preset::Fig2.case();
+    let fo = FullOptions {
+        n_grid: 101,
+        rtol: Some(1e-9),
+        atol: Some(1e-11),
+        ..FullOptions::default()
+    };
+    let opts = SolveOptions {
+        t_end: 3.0,
+        output: Output::Uniform(31),
+        ..SolveOptions::default()
+    };
+    let r = run(&case.params, case.initial, &opts, &fo).unwrap();
+    assert_eq!(r.trajectory.samples.len(), 31);
+    for k in [3usize, 17, 29] {
+        let sample = &r.trajectory.samples[k];
+        let exact = run(
+            &case.params,
+            case.initial,
+            &SolveOptions {
+                t_end: sample.t,
+                output: Output::EndsOnly,
+                ..SolveOptions::default()
+            },
+            &fo,
+        )
+        .unwrap()
+        .trajectory
+        .stop;
+        let (a, b) = (sample.state.to_array(), exact.state.to_array());
+        for i in 0..6 {
+            assert!(
+                (a[i] - b[i]).abs() < 1e-6 * (1.0 + b[i].abs()),
+                "T = {}, {i}: {} vs {}",
+                sample.t,
+                a[i],
+                b[i]
+            );
+        }
+    }
+}
+
+/// A quasi-static start whose suction lifts the wall into the cylinder
+/// (min H <= 0 at T = 0) is rejected with the field named.
+#[test]
+fn impossible_initial_pressure_is_rejected() {
+    let p = Params::new(0.0, 1.0, 1.0, 0.1).unwrap();
+    let s = State {
+        delta: 1.0,
+        x_g_dot: 10.0,
+        ..State::default()
+    };
+    let opts = SolveOptions {
+        t_end: 1.0,
+        ..SolveOptions::default()
+    };
+    let fo = FullOptions {
+        initial_pressure: InitialPressure::QuasiStatic,
+        ..FullOptions::default()
+    };
+    let e = run(&p, InitialState::new(s).unwrap(), &opts, &fo).unwrap_err();
+    assert!(
+        e.to_string().starts_with("invalid initial_pressure = -"),
+        "{e}"
+    );
+    // the undeformed start is fine
+    let fo = FullOptions::default();
+    assert!(run(&p, InitialState::new(s).unwrap(), &opts, &fo).is_ok());
 }
