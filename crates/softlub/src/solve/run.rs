@@ -262,7 +262,7 @@ pub fn run<M: Model + ?Sized>(
             let dist = side * (y[0] - s.height);
             let dt = time_to_barrier(dist, -side * y[3], -side * f[3]);
             if dt < opts.arrival_tol || dist / s.height < opts.singular_rtol {
-                let stop = singular_stop(model, t + dt.min(opts.arrival_tol), &y, s);
+                let stop = singular_stop(model, arrival_time(t, dt), &y, s);
                 return finish(samples, stop, rec, ode.counters());
             }
         }
@@ -275,7 +275,7 @@ pub fn run<M: Model + ?Sized>(
         }
         if dt < opts.arrival_tol || dist < contact_tol {
             let stop = Stop {
-                t: t + dt.min(opts.arrival_tol),
+                t: arrival_time(t, dt),
                 reason: StopReason::Contact { floor },
                 state: State::from_array(&y),
             };
@@ -289,6 +289,17 @@ pub fn run<M: Model + ?Sized>(
             };
             return finish(samples, stop, rec, ode.counters());
         }
+    }
+}
+
+/// The stop time of an arrival: the time reached plus the predicted time
+/// still needed (it is tiny: below `arrival_tol`, or the remaining distance is
+/// below `singular_rtol`); `t` itself if no arrival is predicted.
+fn arrival_time(t: f64, dt: f64) -> f64 {
+    if dt.is_finite() && dt < 1e-3 {
+        t + dt
+    } else {
+        t
     }
 }
 
