@@ -178,9 +178,22 @@ pub fn run<M: Model + ?Sized>(
         }
     }
 
+    // The admissible gaps form one open interval (lo, hi): above the floor
+    // and every singular height we start above, below those we start under.
+    let lo = sides
+        .iter()
+        .filter(|(_, side)| *side > 0.0)
+        .map(|(s, _)| s.height)
+        .fold(floor, f64::max);
+    let hi = sides
+        .iter()
+        .filter(|(_, side)| *side < 0.0)
+        .map(|(s, _)| s.height)
+        .fold(f64::INFINITY, f64::min);
     let mut rhs = |_t: f64, y: &[f64; 6], dy: &mut [f64; 6]| {
         let d = y[0];
-        if d.is_nan() || d <= floor || sides.iter().any(|(s, side)| side * (d - s.height) <= 0.0) {
+        // Written so that NaN is refused too.
+        if !(d > lo && d < hi) {
             return false;
         }
         model.derivative(y, dy);
