@@ -93,32 +93,23 @@ pub fn integrate_with_snapshots(
     Ok((r, Vec::new()))
 }
 
-/// CSV columns of a trajectory, in order.
-pub const CSV_COLUMNS: [&str; 10] = [
-    "t",
-    "delta",
-    "x_g",
-    "theta",
-    "delta_dot",
-    "x_g_dot",
-    "theta_dot",
-    "m_z",
-    "one_minus_3a",
-    "deflection_ratio",
-];
+/// Diagnostics columns written after the state columns (dimensionless in
+/// both unit systems).
+pub const DIAG_COLUMNS: [&str; 3] = ["m_z", "one_minus_3a", "deflection_ratio"];
 
 /// The trajectory as CSV text, dimensionless or (with a conversion) in SI
 /// units; the diagnostics columns are dimensionless either way.
 pub fn trajectory_csv(r: &Run, si: Option<&softlub::units::Conversion>) -> String {
-    let mut s = match si {
-        Some(_) => softlub::units::SI_COLUMNS
-            .iter()
-            .chain(&CSV_COLUMNS[7..])
-            .copied()
-            .collect::<Vec<_>>()
-            .join(","),
-        None => CSV_COLUMNS.join(","),
+    let state_columns = match si {
+        Some(_) => softlub::units::SI_COLUMNS,
+        None => softlub::units::DIMENSIONLESS_COLUMNS,
     };
+    let mut s = state_columns
+        .iter()
+        .chain(&DIAG_COLUMNS)
+        .copied()
+        .collect::<Vec<_>>()
+        .join(",");
     s.push('\n');
     for x in &r.trajectory.samples {
         let st = &x.state;

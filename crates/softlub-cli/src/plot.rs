@@ -28,10 +28,10 @@ use std::sync::Once;
 /// `assets/fonts/DejaVu-LICENSE.txt`).
 static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 /// Font family name under which the embedded font is registered.
-const FAMILY: &str = "sans-serif";
+pub const FAMILY: &str = "sans-serif";
 
 /// Register the embedded font once per process.
-fn register_font() {
+pub fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The font is a fixed, valid TTF; failure here would be a build defect.
@@ -458,19 +458,40 @@ fn sane((a, b): (f64, f64)) -> (f64, f64) {
     (a, b)
 }
 
-/// Render a figure to PNG or SVG bytes.
+/// Something that draws itself on a plotters drawing area, whatever the
+/// backend (SVG or bitmap).
+pub trait Draw {
+    /// Draw on `root`.
+    ///
+    /// # Errors
+    /// Plotting failures.
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static;
+}
+
+impl Draw for Figure {
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw(root, self)
+    }
+}
+
+/// Render anything drawable to PNG or SVG bytes of size `(w, h)`, with the
+/// embedded font.
 ///
 /// # Errors
 /// Plotting or encoding failures.
-pub fn render(fig: &Figure, format: Format) -> Result<Vec<u8>> {
+pub fn render_to(d: &impl Draw, format: Format, (w, h): (u32, u32)) -> Result<Vec<u8>> {
     register_font();
-    let (w, h) = fig.size();
     match format {
         Format::Svg => {
             let mut s = String::new();
             {
                 let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
-                draw(&root, fig)?;
+                d.draw_on(&root)?;
                 root.present().map_err(|e| anyhow!("rendering SVG: {e}"))?;
             }
             Ok(s.into_bytes())
@@ -479,7 +500,7 @@ pub fn render(fig: &Figure, format: Format) -> Result<Vec<u8>> {
             let mut buf = vec![0u8; (w * h * 3) as usize];
             {
                 let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                draw(&root, fig)?;
+                d.draw_on(&root)?;
                 root.present().map_err(|e| anyhow!("rendering PNG: {e}"))?;
             }
             let mut out = Vec::new();
@@ -494,6 +515,14 @@ pub fn render(fig: &Figure, format: Format) -> Result<Vec<u8>> {
             Ok(out)
         }
     }
+}
+
+/// Render a figure to PNG or SVG bytes.
+///
+/// # Errors
+/// Plotting or encoding failures.
+pub fn render(fig: &Figure, format: Format) -> Result<Vec<u8>> {
+    render_to(fig, format, fig.size())
 }
 
 /// Render and write atomically; the format comes from the extension.

@@ -3,6 +3,7 @@
 
 use crate::cmd_threshold::Line;
 use crate::io::write_atomic;
+use crate::plot::{render_to, Draw, Format, FAMILY};
 use anyhow::{anyhow, bail, Context, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -10,48 +11,10 @@ use softlub::sweep::{Axis, Outcome};
 use softlub::Params;
 use std::io::BufRead;
 use std::path::Path;
-use std::sync::Once;
-
-/// The embedded font (DejaVu Sans, Bitstream Vera licence, see
-/// `assets/fonts/DejaVu-LICENSE.txt`).
-static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
-const FAMILY: &str = "sans-serif";
-
-fn register_font() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // A fixed valid TTF: failure would be a build defect. Registering the
-        // same family again (plot.rs does it too) simply replaces it.
-        if plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_err() {
-            panic!("embedded DejaVu Sans font failed to parse");
-        }
-    });
-}
-
-/// Output format, from the file extension.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Format {
-    /// PNG bitmap.
-    Png,
-    /// SVG vector.
-    Svg,
-}
 
 /// The format of `p` (`.png` or `.svg`), or an error naming the file.
 pub fn check_format(p: &Path) -> Result<Format> {
-    match p
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase())
-        .as_deref()
-    {
-        Some("png") => Ok(Format::Png),
-        Some("svg") => Ok(Format::Svg),
-        _ => bail!(
-            "--plot {}: the file name must end in .png or .svg",
-            p.display()
-        ),
-    }
+    Format::from_path(p)
 }
 
 /// The two columns to plot: `spec` = `X,Y`, else the first two axes, else
@@ -258,7 +221,7 @@ pub fn outcome_map(
         uc,
         title,
     };
-    let bytes = render(format, (1000, 720), &Drawing::Map(&map))?;
+    let bytes = render_to(&Drawing::Map(&map), format, (1000, 720))?;
     write_atomic(out, &bytes)
 }
 
@@ -268,45 +231,14 @@ enum Drawing<'a> {
     Threshold(Axis, &'a [(f64, f64)], &'a [(f64, f64)]),
 }
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &Drawing) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    match d {
-        Drawing::Map(m) => draw_map(root, m),
-        Drawing::Threshold(a, p, u) => draw_threshold(root, *a, p, u),
-    }
-}
-
-fn render(format: Format, (w, h): (u32, u32), d: &Drawing) -> Result<Vec<u8>> {
-    register_font();
-    match format {
-        Format::Svg => {
-            let mut s = String::new();
-            {
-                let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
-                draw(&root, d)?;
-                root.present().map_err(|e| anyhow!("rendering SVG: {e}"))?;
-            }
-            Ok(s.into_bytes())
-        }
-        Format::Png => {
-            let mut buf = vec![0u8; (w * h * 3) as usize];
-            {
-                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                draw(&root, d)?;
-                root.present().map_err(|e| anyhow!("rendering PNG: {e}"))?;
-            }
-            let mut out = Vec::new();
-            use image::ImageEncoder;
-            image::codecs::png::PngEncoder::new_with_quality(
-                &mut out,
-                image::codecs::png::CompressionType::Best,
-                image::codecs::png::FilterType::Adaptive,
-            )
-            .write_image(&buf, w, h, image::ColorType::Rgb8)
-            .map_err(|e| anyhow!("encoding PNG: {e}"))?;
-            Ok(out)
+impl Draw for Drawing<'_> {
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        match self {
+            Drawing::Map(m) => draw_map(root, m),
+            Drawing::Threshold(a, p, u) => draw_threshold(root, *a, p, u),
         }
     }
 }
@@ -448,7 +380,7 @@ pub fn threshold_plot(lines: &[Line], out: &Path) -> Result<()> {
         .collect();
     let axis = lines.first().map(|l| l.axis).unwrap_or(Axis::AlphaDeg);
     let ucs: Vec<(f64, f64)> = lines.iter().map(|l| (l.value, l.t.u_c)).collect();
-    let bytes = render(format, (900, 620), &Drawing::Threshold(axis, &pts, &ucs))?;
+    let bytes = render_to(&Drawing::Threshold(axis, &pts, &ucs), format, (900, 620))?;
     write_atomic(out, &bytes)
 }
 
