@@ -43,6 +43,57 @@ pub struct RunArgs {
     /// Full model: CSV file for the snapshots (columns t, s, p, h).
     #[arg(long, default_value = "snapshots.csv")]
     pub snapshots_out: PathBuf,
+    /// Full model: draw the snapshots P(s) and H(s) to this PNG or SVG file.
+    #[arg(long)]
+    pub snapshots_plot: Option<PathBuf>,
+}
+
+/// Pressure and gap profiles of full-model snapshots, one curve per time,
+/// on the central part |s| <= 3 of the domain.
+pub fn snapshots_figure(setup: &Setup, snaps: &[softlub::full::Snapshot]) -> crate::plot::Figure {
+    use crate::plot::{Curve, Figure, Panel, Rgb, Stroke};
+    let palette = [
+        Rgb::BLUE,
+        Rgb::ORANGE,
+        Rgb::GREEN,
+        Rgb::RED,
+        Rgb::PURPLE,
+        Rgb::BLACK,
+        Rgb::GREY,
+    ];
+    let mut p = Panel::new("(a) pressure", "s = X − X_G", "P");
+    let mut h = Panel::new("(b) gap", "s = X − X_G", "H = Δ + s² + κP");
+    for (i, sn) in snaps.iter().enumerate() {
+        let color = palette[i % palette.len()];
+        let dash = if i < palette.len() {
+            Stroke::Solid
+        } else {
+            Stroke::Dashed
+        };
+        let pick = |v: &[f64]| -> Vec<(f64, f64)> {
+            sn.s.iter()
+                .zip(v)
+                .filter(|(s, _)| s.abs() <= 3.0)
+                .map(|(s, y)| (*s, *y))
+                .collect()
+        };
+        let label = format!("T = {}", crate::panels::fmt(sn.t));
+        p.curves
+            .push(Curve::new(label.clone(), pick(&sn.p), color).dash(dash));
+        h.curves
+            .push(Curve::new(label, pick(&sn.h), color).dash(dash));
+    }
+    Figure {
+        title: "Full thin-film model: pressure and gap snapshots".to_string(),
+        subtitle: crate::panels::params_line(&setup.params),
+        panels: vec![p, h],
+        columns: 2,
+        notes: vec![format!(
+            "softlub::full, N = {} grid nodes, half-width L = {}; the wall deflection is -κP.",
+            setup.full.n_grid, setup.full.half_width
+        )],
+        panel_size: (640, 440),
+    }
 }
 
 /// Units of the written trajectory.
@@ -336,6 +387,12 @@ pub fn run(a: &RunArgs) -> Result<()> {
         crate::plot::Format::from_path(p)?;
     }
     let setup = a.params.setup()?;
+    if let Some(p) = &a.snapshots_plot {
+        crate::plot::Format::from_path(p)?;
+        if a.snapshots.is_none() {
+            anyhow::bail!("--snapshots-plot needs --snapshots T1,T2,...");
+        }
+    }
     if a.snapshots.is_some() && setup.model != ModelChoice::Full {
         anyhow::bail!("--snapshots needs --model full (the ODE models have no pressure field)");
     }
@@ -343,6 +400,9 @@ pub fn run(a: &RunArgs) -> Result<()> {
     if a.snapshots.is_some() {
         softlub::full::write_snapshots_csv(&a.snapshots_out, &snaps)
             .map_err(|e| anyhow::anyhow!("writing {}: {e}", a.snapshots_out.display()))?;
+        if let Some(p) = &a.snapshots_plot {
+            crate::plot::save(&snapshots_figure(&setup, &snaps), p)?;
+        }
     }
     let si = match a.units {
         Units::Si => Some(setup.conversion.as_ref().ok_or_else(|| {

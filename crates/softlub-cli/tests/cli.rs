@@ -222,3 +222,46 @@ fn physical_config_runs_and_writes_si() {
         "{err}"
     );
 }
+
+/// Full model: `--snapshots` writes P(s), H(s) at each requested time, with
+/// H = Delta + s^2 + kappa P, and `--snapshots-plot` draws them.
+#[test]
+fn full_model_snapshots_csv_and_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("snap.csv");
+    let png = dir.path().join("snap.png");
+    let v = json(&[
+        "run",
+        "--preset",
+        "fig4",
+        "--model",
+        "full",
+        "--t-end",
+        "0.5",
+        "--snapshots",
+        "0,0.25,0.5",
+        "--snapshots-out",
+        csv.to_str().unwrap(),
+        "--snapshots-plot",
+        png.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["model"], "full");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().next().unwrap(), "t,s,p,h");
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let mut times: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    times.dedup();
+    assert_eq!(times, vec![0.0, 0.25, 0.5]);
+    // At T = 0 the wall is undeformed (zero initial pressure by default).
+    assert!(rows.iter().filter(|r| r[0] == 0.0).all(|r| r[2] == 0.0));
+    let png_bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&png_bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let (code, _, err) = softlub(&["run", "--preset", "fig4", "--snapshots", "0.1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--snapshots needs --model full"), "{err}");
+}
