@@ -428,3 +428,63 @@ fn order_reduced_runaway_is_a_blow_up_stop() {
     );
     assert!(r.trajectory.stop.state.delta > 0.2);
 }
+
+/// Robustness over the parameter space: every run of every ODE model ends
+/// in a reported stop (never an error) with finite numbers. Parameters drawn
+/// with a fixed-seed generator (reproducible), over alpha in [0, pi/2],
+/// xi in [0.01, 100], kappa in [0, 1], epsilon in [1e-3, 0.5], initial
+/// velocities in [-10, 10].
+#[test]
+fn random_parameters_always_give_a_classified_stop() {
+    let mut state: u64 = 0x5EED_0F_50F7_1B;
+    let mut uniform = || {
+        // splitmix64
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let o = SolveOptions {
+        t_end: 20.0,
+        rtol: 1e-8,
+        atol: 1e-10,
+        output: Output::Uniform(11),
+        max_steps: 200_000,
+        ..SolveOptions::default()
+    };
+    for case in 0..1000 {
+        let p = Params::new(
+            uniform() * std::f64::consts::FRAC_PI_2,
+            10f64.powf(-2.0 + 4.0 * uniform()),
+            if case % 10 == 0 { 0.0 } else { uniform() },
+            10f64.powf(-3.0 + 2.7 * uniform()),
+        )
+        .unwrap();
+        let init = InitialState::new(State {
+            delta: 0.5 + uniform(),
+            delta_dot: 20.0 * uniform() - 10.0,
+            x_g_dot: 20.0 * uniform() - 10.0,
+            theta_dot: 20.0 * uniform() - 10.0,
+            ..State::default()
+        })
+        .unwrap();
+        let models: [&dyn Model; 3] = [
+            &Asymptotic::new(p),
+            &Rigid::new(p),
+            &crate::model::OrderReduced::new(p),
+        ];
+        for m in models {
+            let r = run(m, init, &o)
+                .unwrap_or_else(|e| panic!("case {case} {:?} {p:?} {init:?}: {e}", m.kind()));
+            let t = &r.trajectory;
+            assert!(t.stop.t.is_finite() && t.stop.t <= o.t_end);
+            for s in &t.samples {
+                assert!(
+                    s.state.to_array().iter().all(|v| v.is_finite()),
+                    "case {case}"
+                );
+            }
+        }
+    }
+}
