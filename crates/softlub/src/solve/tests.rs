@@ -436,7 +436,7 @@ fn order_reduced_runaway_is_a_blow_up_stop() {
 /// velocities in [-10, 10].
 #[test]
 fn random_parameters_always_give_a_classified_stop() {
-    let mut state: u64 = 0x5EED_0F_50F7_1B;
+    let mut state: u64 = 0x5EED_0F50_F71B;
     let mut uniform = || {
         // splitmix64
         state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
