@@ -20,9 +20,13 @@ pub struct CompareArgs {
     #[arg(long)]
     pub json: bool,
     /// Draw Delta(T), X_G'(T) and Theta'(T) of every model on one figure
-    /// (`.png` or `.svg`).
+    /// (`.png` or `.svg`). Default: `compare-<preset>.png` (or
+    /// `compare.png` without a preset).
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Do not draw the figure.
+    #[arg(long, conflicts_with = "plot")]
+    pub no_plot: bool,
 }
 
 /// One figure with the three models' Delta(T), X_G'(T) and Theta'(T).
@@ -135,12 +139,21 @@ fn describe(r: &Run) -> Value {
 /// Entry point of `softlub compare`.
 pub fn run(a: &CompareArgs) -> Result<()> {
     let setup = a.params.setup()?;
-    if let Some(p) = &a.plot {
+    let plot = if a.no_plot {
+        None
+    } else {
+        Some(a.plot.clone().unwrap_or_else(|| match setup.preset {
+            Some(p) => PathBuf::from(format!("compare-{}.png", p.name())),
+            None => PathBuf::from("compare.png"),
+        }))
+    };
+    if let Some(p) = &plot {
         Format::from_path(p)?;
     }
     let runs = run_all(&setup)?;
-    if let Some(p) = &a.plot {
+    if let Some(p) = &plot {
         crate::plot::save(&compare_figure(&setup, &runs), p)?;
+        eprintln!("wrote {}", p.display());
     }
     let full = runs.last().expect("three models");
     let mut diffs = Vec::new();

@@ -265,3 +265,36 @@ fn full_model_snapshots_csv_and_plot() {
     assert_eq!(code, 2);
     assert!(err.contains("--snapshots needs --model full"), "{err}");
 }
+
+/// `compare` runs the three models on one case and draws them; Fig. 4: the
+/// asymptotic model stops at Delta_c1, the full model reaches the end time.
+#[test]
+fn compare_runs_three_models_and_draws_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_softlub"))
+        .args(["compare", "--preset", "fig4", "--json"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let models: Vec<&str> = v["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["model"].as_str().unwrap())
+        .collect();
+    assert_eq!(models, ["asymptotic", "order_reduced", "full"]);
+    assert_eq!(v["runs"][0]["stop"]["reason"], "singularity");
+    assert_eq!(v["runs"][2]["stop"]["reason"], "end_time");
+    let d = v["differences"][0]["max_abs_delta_difference"]
+        .as_f64()
+        .unwrap();
+    assert!(d > 0.0 && d < 0.5, "{d}");
+    let png = std::fs::read(dir.path().join("compare-fig4.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+}
