@@ -211,12 +211,6 @@ pub fn load(path: &Path) -> Result<Loaded> {
         .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.message().replace('\n', " ")))?;
     let ctx = || format!("{}", path.display());
     let setup = file.base.resolve().with_context(ctx)?;
-    if setup.model == ModelChoice::Full {
-        bail!(
-            "{}: model = \"full\" is not available in sweeps (use asymptotic, rigid or order-reduced)",
-            path.display()
-        );
-    }
     let mut opts = setup.opts;
     if let Some(sv) = &file.solver {
         if let Some(r) = sv.singular_rtol {
@@ -236,6 +230,7 @@ pub fn load(path: &Path) -> Result<Loaded> {
         params: setup.params,
         initial: setup.initial,
         opts,
+        full: setup.full.clone(),
     };
     let mut grid = Vec::new();
     for (name, v) in &file.axes {
@@ -322,6 +317,10 @@ fn canonical(s: &Sweep, c: &ClassifyOptions) -> Value {
             "arrival_tol": o.arrival_tol, "singular_rtol": o.singular_rtol,
             "max_steps": o.max_steps, "method": format!("{:?}", o.method),
         },
+        "full": (b.model == softlub::solve::ModelKind::Full).then(|| json!({
+            "n_grid": b.full.n_grid, "half_width": b.full.half_width,
+            "initial_pressure": format!("{:?}", b.full.initial_pressure),
+        })),
         "axes": s.grid().iter().map(|g| json!({"name": g.axis.name(), "values": g.values})).collect::<Vec<_>>(),
         "sample": s.sample(),
         "classify": c,

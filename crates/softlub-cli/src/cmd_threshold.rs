@@ -74,6 +74,7 @@ pub fn run(a: &ThresholdArgs) -> Result<()> {
         params: setup.params,
         initial: setup.initial,
         opts: setup.opts,
+        full: setup.full,
     };
     base.opts.output = Output::EndsOnly;
     let lists = [

@@ -563,3 +563,39 @@ fn fig6_reversal_is_flagged_beside_its_stop_class() {
     assert_eq!(rows[0][12], "0");
     assert_eq!(rows[0][13], "");
 }
+
+/// Sweeps take the full thin-film model too (issue 6: "`--model full` for
+/// `softlub run` (and sweeps)"). Without the expansion in kappa both Fig. 5
+/// speeds, on either side of U_c, slide to the full model's own terminal
+/// state (Delta ≈ 0.2433, X_G' ≈ 1.6432, docs/full-model.md): no transition.
+#[test]
+fn full_model_sweep_has_no_sedimentation_sliding_transition() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write(
+        dir.path(),
+        "full.toml",
+        "[base]\npreset = \"fig7\"\nmodel = \"full\"\nt_end = 200.0\n[axes]\nx_dot0 = [2.1, 2.5]\n",
+    );
+    let out = dir.path().join("out");
+    ok(&["sweep", "--config", s(&cfg), "--out", s(&out), "--quiet"]);
+    let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert_eq!(r[col("outcome")], "steady_sliding", "{r:?}");
+        let d: f64 = r[col("delta")].parse().unwrap();
+        let u: f64 = r[col("x_g_dot")].parse().unwrap();
+        assert!(
+            (d - 0.2433).abs() < 1e-3 && (u - 1.6432).abs() < 1e-3,
+            "{d} {u}"
+        );
+    }
+    let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    assert!(
+        manifest.contains("\"n_grid\""),
+        "the grid is part of the sweep definition"
+    );
+}

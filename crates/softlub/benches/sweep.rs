@@ -27,6 +27,7 @@ fn base() -> Base {
             atol: 1e-10,
             ..Default::default()
         },
+        full: Default::default(),
     }
 }
 

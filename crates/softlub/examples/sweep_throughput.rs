@@ -51,6 +51,7 @@ fn sweep(n: u64, singular_rtol: f64) -> Sweep {
             singular_rtol,
             ..Default::default()
         },
+        full: Default::default(),
     };
     let axis = GridAxis {
         axis: Axis::XDot0,

@@ -98,12 +98,20 @@ impl Default for ClassifyOptions {
 }
 
 /// Is `s` within tolerance of the terminal steady sliding state? Only models
-/// with a compliant wall have one (the rigid wall has no Eq. (ssv)).
+/// with a compliant wall have one (the rigid wall has no Eq. (ssv)). For the
+/// asymptotic models it is `(U_inf, Delta_inf)` of Eqs. (ssv), (ssh); for the
+/// full model, its own terminal state ([`crate::full::terminal_sliding`] on
+/// the default grid), which differs from (ssh) by tens of per cent at
+/// kappa = 0.1.
 pub fn is_steady(s: &State, p: &Params, model: ModelKind, o: &ClassifyOptions) -> bool {
-    if model == ModelKind::Rigid {
-        return false;
-    }
-    let (Some(u), Some(d)) = (u_inf(p), delta_inf(p)) else {
+    let target = match model {
+        ModelKind::Rigid => None,
+        ModelKind::Full => crate::full::terminal_sliding(p, &crate::full::GridOptions::default())
+            .ok()
+            .map(|t| (t.x_dot, t.delta)),
+        _ => u_inf(p).zip(delta_inf(p)),
+    };
+    let Some((u, d)) = target else {
         return false;
     };
     ((s.x_g_dot - u) / u).abs() <= o.steady_rtol
@@ -423,6 +431,7 @@ mod tests {
                 output: Output::EndsOnly,
                 ..Default::default()
             },
+            full: Default::default(),
         };
         evaluate(&base, &ClassifyOptions::default()).0
     }
@@ -444,6 +453,7 @@ mod tests {
                 atol: 1e-10,
                 ..Default::default()
             },
+            full: Default::default(),
         }
         .with(&[(crate::sweep::Axis::AlphaDeg, 60.0)])
         .unwrap();

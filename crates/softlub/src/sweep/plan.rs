@@ -2,9 +2,10 @@
 
 use super::axis::{Axis, Sample, Values};
 use crate::error::{Error, Result};
+use crate::full::FullOptions;
 use crate::model::{Asymptotic, OrderReduced, Rigid};
 use crate::params::{InitialState, Params, State};
-use crate::solve::{run, ModelKind, Output, Run, SolveOptions};
+use crate::solve::{run, ModelKind, Output, Run, Shape, SolveOptions};
 
 /// One fully specified run: model, parameters, initial state, options.
 #[derive(Debug, Clone, PartialEq)]
@@ -17,14 +18,20 @@ pub struct Base {
     pub initial: InitialState,
     /// Solver options (sweeps force [`Output::EndsOnly`]).
     pub opts: SolveOptions,
+    /// Options of the full thin-film model (used when `model` is `Full`).
+    pub full: FullOptions,
 }
+
+/// Samples a full-model row keeps (uniform in time) so that its shape
+/// (extrema of Delta, reversal) can be read: the full model does not track
+/// the shape step by step.
+pub const FULL_SHAPE_SAMPLES: usize = 201;
 
 impl Base {
     /// Integrate this run.
     ///
     /// # Errors
-    /// As [`crate::solve::run`]; [`Error::Inconsistent`] for a model that
-    /// sweeps cannot run (`Full`).
+    /// As [`crate::solve::run`] or [`crate::full::run`].
     pub fn run(&self) -> Result<Run> {
         match self.model {
             ModelKind::Asymptotic => run(&Asymptotic::new(self.params), self.initial, &self.opts),
@@ -32,9 +39,18 @@ impl Base {
             ModelKind::OrderReduced => {
                 run(&OrderReduced::new(self.params), self.initial, &self.opts)
             }
-            ModelKind::Full => Err(Error::Inconsistent(
-                "the full model is not available in sweeps".into(),
-            )),
+            ModelKind::Full => {
+                let opts = SolveOptions {
+                    output: Output::Uniform(FULL_SHAPE_SAMPLES),
+                    ..self.opts.clone()
+                };
+                let fr = crate::full::run(&self.params, self.initial, &opts, &self.full)?;
+                let shape = Shape::from_samples(&fr.trajectory.samples);
+                Ok(Run {
+                    trajectory: fr.trajectory,
+                    shape,
+                })
+            }
         }
     }
 
@@ -92,6 +108,7 @@ impl Base {
             params,
             initial,
             opts,
+            full: self.full.clone(),
         })
     }
 }
@@ -272,6 +289,7 @@ mod tests {
                 t_end: c.t_end,
                 ..Default::default()
             },
+            full: Default::default(),
         }
     }
 

@@ -162,6 +162,7 @@ mod tests {
                 atol: 1e-10,
                 ..Default::default()
             },
+            full: Default::default(),
         }
     }
 
