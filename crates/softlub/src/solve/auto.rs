@@ -231,6 +231,7 @@ impl<const N: usize> Stepper<N> for AutoStepper<N> {
 mod tests {
     use super::*;
     use crate::model::{Asymptotic, Rigid};
+    use crate::solve::test_models::{sedimentation, sedimentation_corrected};
     use crate::solve::{run, Output, SolveOptions, StopReason};
     use crate::Preset;
 
@@ -263,15 +264,8 @@ mod tests {
     #[test]
     fn stiff_problem_switches_to_radau5_and_keeps_the_dense_output_continuous() {
         let xi = 100.0;
-        let mut rhs = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
-            dy[0] = y[1];
-            dy[1] = -xi * y[1] / (y[0] * y[0].sqrt()) - 1.0;
-            y[0] > 0.0
-        };
-        let exact = |t: f64| {
-            let u = 1.0 + t / (2.0 * xi);
-            (u + (1.0 - u.powi(-3)) / (2.0 * xi * xi)).powi(-2)
-        };
+        let mut rhs = sedimentation(xi);
+        let exact = |t: f64| sedimentation_corrected(xi, t);
         let mut auto =
             AutoStepper::new(Method::Auto, &mut rhs, 0.0, [1.0, -1.0 / xi], 1e-10, 1e-14).unwrap();
         let s: &mut dyn Stepper<2> = &mut auto;

@@ -25,4 +25,6 @@ pub mod stepper;
 pub use run::{run, Run, Shape, DEFLECTION_WARN};
 
 #[cfg(test)]
+mod test_models;
+#[cfg(test)]
 mod tests;

@@ -819,6 +819,9 @@ impl<const N: usize> Radau5<N> {
 mod tests {
     use super::*;
     use crate::solve::dop853::Dop853;
+    use crate::solve::test_models::{
+        sedimentation, sedimentation_corrected, sedimentation_overdamped,
+    };
 
     /// Integrate to `t_end` and return the stepper.
     fn integrate<const N: usize>(
@@ -981,11 +984,7 @@ mod tests {
     #[test]
     fn rigid_wall_sedimentation_follows_the_overdamped_law_in_few_steps() {
         let xi = 100.0;
-        let mut rhs = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
-            dy[0] = y[1];
-            dy[1] = -xi * y[1] / (y[0] * y[0].sqrt()) - 1.0;
-            y[0] > 0.0
-        };
+        let mut rhs = sedimentation(xi);
         let y0 = [1.0, -1.0 / xi];
         let mut s = Radau5::new(&mut rhs, 0.0, y0, 1e-10, 1e-14).unwrap();
         let (mut max_lead, mut max_corr): (f64, f64) = (0.0, 0.0);
@@ -993,9 +992,8 @@ mod tests {
             while s.t() < t_out {
                 s.step(&mut rhs, t_out, f64::INFINITY).unwrap();
             }
-            let u = 1.0 + t_out / (2.0 * xi);
-            let lead = u.powi(-2);
-            let corr = (u + (1.0 - u.powi(-3)) / (2.0 * xi * xi)).powi(-2);
+            let lead = sedimentation_overdamped(xi, t_out);
+            let corr = sedimentation_corrected(xi, t_out);
             max_lead = max_lead.max((s.y()[0] / lead - 1.0).abs());
             max_corr = max_corr.max((s.y()[0] / corr - 1.0).abs());
         }
@@ -1029,15 +1027,8 @@ mod tests {
             true
         };
         let xi = 100.0;
-        let mut sed = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
-            dy[0] = y[1];
-            dy[1] = -xi * y[1] / (y[0] * y[0].sqrt()) - 1.0;
-            y[0] > 0.0
-        };
-        let sed_exact = |t: f64| {
-            let u = 1.0 + t / (2.0 * xi);
-            (u + (1.0 - u.powi(-3)) / (2.0 * xi * xi)).powi(-2)
-        };
+        let mut sed = sedimentation(xi);
+        let sed_exact = |t: f64| sedimentation_corrected(xi, t);
         for rtol in [1e-6f64, 1e-8] {
             let controlled = 0.1 * rtol.powf(2.0 / 3.0);
             let mut s = Radau5::new(&mut ho, 0.0, [1.0, 0.0], rtol, rtol).unwrap();

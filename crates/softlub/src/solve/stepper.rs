@@ -27,56 +27,38 @@ pub trait Stepper<const N: usize> {
     fn counters(&self) -> Counters;
 }
 
-impl<const N: usize> Stepper<N> for super::dop853::Dop853<N> {
-    fn t(&self) -> f64 {
-        Self::t(self)
-    }
-    fn y(&self) -> &[f64; N] {
-        Self::y(self)
-    }
-    fn f(&self) -> &[f64; N] {
-        Self::f(self)
-    }
-    fn t_old(&self) -> f64 {
-        Self::t_old(self)
-    }
-    fn step(&mut self, rhs: &mut dyn OdeRhs<N>, t_bound: f64, h_max: f64) -> Result<()> {
-        Self::step(self, rhs, t_bound, h_max)
-    }
-    fn prepare_dense(&mut self, rhs: &mut dyn OdeRhs<N>) -> bool {
-        Self::prepare_dense(self, rhs)
-    }
-    fn interpolate(&self, t: f64) -> [f64; N] {
-        Self::interpolate(self, t)
-    }
-    fn counters(&self) -> Counters {
-        self.counters
-    }
+/// Implement [`Stepper`] by forwarding to the integrator's inherent methods
+/// of the same names (its `counters` field holds the counters).
+macro_rules! forward_stepper {
+    ($ty:ty) => {
+        impl<const N: usize> Stepper<N> for $ty {
+            fn t(&self) -> f64 {
+                Self::t(self)
+            }
+            fn y(&self) -> &[f64; N] {
+                Self::y(self)
+            }
+            fn f(&self) -> &[f64; N] {
+                Self::f(self)
+            }
+            fn t_old(&self) -> f64 {
+                Self::t_old(self)
+            }
+            fn step(&mut self, rhs: &mut dyn OdeRhs<N>, t_bound: f64, h_max: f64) -> Result<()> {
+                Self::step(self, rhs, t_bound, h_max)
+            }
+            fn prepare_dense(&mut self, rhs: &mut dyn OdeRhs<N>) -> bool {
+                Self::prepare_dense(self, rhs)
+            }
+            fn interpolate(&self, t: f64) -> [f64; N] {
+                Self::interpolate(self, t)
+            }
+            fn counters(&self) -> Counters {
+                self.counters
+            }
+        }
+    };
 }
 
-impl<const N: usize> Stepper<N> for super::radau5::Radau5<N> {
-    fn t(&self) -> f64 {
-        Self::t(self)
-    }
-    fn y(&self) -> &[f64; N] {
-        Self::y(self)
-    }
-    fn f(&self) -> &[f64; N] {
-        Self::f(self)
-    }
-    fn t_old(&self) -> f64 {
-        Self::t_old(self)
-    }
-    fn step(&mut self, rhs: &mut dyn OdeRhs<N>, t_bound: f64, h_max: f64) -> Result<()> {
-        Self::step(self, rhs, t_bound, h_max)
-    }
-    fn prepare_dense(&mut self, rhs: &mut dyn OdeRhs<N>) -> bool {
-        Self::prepare_dense(self, rhs)
-    }
-    fn interpolate(&self, t: f64) -> [f64; N] {
-        Self::interpolate(self, t)
-    }
-    fn counters(&self) -> Counters {
-        self.counters
-    }
-}
+forward_stepper!(super::dop853::Dop853<N>);
+forward_stepper!(super::radau5::Radau5<N>);
