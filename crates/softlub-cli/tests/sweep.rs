@@ -37,6 +37,20 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
+/// Run the sweep `toml` in a fresh folder under `dir`; its results.csv as
+/// (header, rows).
+fn sweep_table(dir: &Path, toml: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let cfg = write(dir, "sweep.toml", toml);
+    let out = dir.join("out");
+    ok(&["sweep", "--config", s(&cfg), "--out", s(&out), "--quiet"]);
+    let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let mut lines = text
+        .lines()
+        .map(|l| l.split(',').map(str::to_string).collect::<Vec<_>>());
+    let header = lines.next().unwrap();
+    (header, lines.collect())
+}
+
 /// Fig. 5 parameters over (alpha_deg, x_dot0): 4 x 21 = 84 rows.
 const SMALL: &str = r#"
 [base]
@@ -537,19 +551,10 @@ fn fig6_reversal_is_flagged_beside_its_stop_class() {
     // (kappa eps xi / 4)^(2/5) ~ 0.2287: class singular_crash, reversed = 1.
     // Without spin there is no reversal.
     let d = tempfile::tempdir().unwrap();
-    let cfg = write(
+    let (_, rows) = sweep_table(
         d.path(),
-        "f6.toml",
         "[base]\npreset = \"fig6\"\n[axes]\ntheta_dot0 = [0.0, 10.0]\n",
     );
-    let out = d.path().join("out");
-    ok(&["sweep", "--config", s(&cfg), "--out", s(&out), "--quiet"]);
-    let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect())
-        .collect();
     // Columns: theta_dot0, outcome, singular_block, singular_height, t_stop, 6 state,
     // delta_extrema, reversed, reversal_t, ...
     let spin = &rows[1];
@@ -571,18 +576,12 @@ fn fig6_reversal_is_flagged_beside_its_stop_class() {
 #[test]
 fn full_model_sweep_has_no_sedimentation_sliding_transition() {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = write(
+    let (header, rows) = sweep_table(
         dir.path(),
-        "full.toml",
         "[base]\npreset = \"fig7\"\nmodel = \"full\"\nt_end = 200.0\n[axes]\nx_dot0 = [2.1, 2.5]\n",
     );
+    let col = |n: &str| header.iter().position(|h| h == n).unwrap();
     let out = dir.path().join("out");
-    ok(&["sweep", "--config", s(&cfg), "--out", s(&out), "--quiet"]);
-    let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 2);
     for r in &rows {
         assert_eq!(r[col("outcome")], "steady_sliding", "{r:?}");
