@@ -138,6 +138,20 @@ pub(crate) fn tails(l: f64, delta: f64, delta_dot: f64, x_dot: f64, theta_dot: f
 /// (boundary nodes included) and `y = [Delta, X_G, Theta, Delta', X_G', Theta']`.
 /// `None` if the gap is not positive somewhere.
 pub(crate) fn integrals(grid: &Grid, p: &[f64], kappa: f64, y: &[f64]) -> Option<Integrals> {
+    let delta = y[0];
+    integrals_with(grid, p, y, |f| {
+        delta + grid.sf[f] * grid.sf[f] + 0.5 * kappa * (p[f] + p[f + 1])
+    })
+}
+
+/// The integrals on the grid (with tails) for any wall law: `face_gap(f)`
+/// is the gap `H_f` on face `f`.
+pub(crate) fn integrals_with(
+    grid: &Grid,
+    p: &[f64],
+    y: &[f64],
+    face_gap: impl Fn(usize) -> f64,
+) -> Option<Integrals> {
     let (delta, dd, xd, td) = (y[0], y[3], y[4], y[5]);
     let v = xd + td;
     let mut out = tails(grid.half_width(), delta, dd, xd, td);
@@ -147,7 +161,7 @@ pub(crate) fn integrals(grid: &Grid, p: &[f64], kappa: f64, y: &[f64]) -> Option
     }
     for f in 0..grid.d.len() {
         let (pa, pb) = (p[f], p[f + 1]);
-        let hf = delta + grid.sf[f] * grid.sf[f] + 0.5 * kappa * (pa + pb);
+        let hf = face_gap(f);
         if !(hf > 0.0) {
             return None;
         }

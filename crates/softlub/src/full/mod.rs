@@ -39,17 +39,23 @@
 // Index loops mirror the stencil formulas; `!(x > 0.0)` deliberately rejects NaN.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
+mod block_tri;
 mod forces;
 mod grid;
 mod rosenbrock;
 mod solver;
 mod steady;
 mod thin_film;
+mod two_field;
+pub mod wall;
 
 pub use forces::{rigid_pressure, Forces};
 pub use grid::{Grid, GridOptions};
 pub use solver::{run, write_snapshots_csv, Breakdown, FullRun, Snapshot};
-pub use steady::{steady_forces, terminal_sliding, SteadyForces, TerminalSliding};
+pub use steady::{
+    steady_forces, steady_forces_on, terminal_sliding, SteadyForces, TerminalSliding,
+};
+pub use wall::WallLaw;
 
 use crate::error::{check, Result};
 
@@ -91,6 +97,9 @@ pub struct FullOptions {
     pub rtol: Option<f64>,
     /// Absolute tolerance. Default `None`: `max(SolveOptions::atol, 1e-9)`.
     pub atol: Option<f64>,
+    /// The wall's response to the pressure. Default [`WallLaw::Winkler`]
+    /// (Eq. (gap)); see [`wall`].
+    pub wall: WallLaw,
 }
 
 impl Default for FullOptions {
@@ -105,6 +114,7 @@ impl Default for FullOptions {
             contact_gap: 1e-3,
             rtol: None,
             atol: None,
+            wall: WallLaw::Winkler,
         }
     }
 }
@@ -144,9 +154,11 @@ impl FullOptions {
         if let Some(a) = self.atol {
             check("atol", a, "(0, inf)", |a| a > 0.0)?;
         }
-        Ok(())
+        self.wall.validate()
     }
 }
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod wall_tests;

@@ -10,6 +10,7 @@
 //! transformed form `(M / (h gamma) - J) u_i = F(z + sum a_ij u_j) + M sum (c_ij / h) u_j`,
 //! `z_new = z + sum m_i u_i`, error estimate `u_6`.
 
+use super::block_tri::BlockTri;
 use super::thin_film::{Jac, K};
 
 const GAMMA: f64 = 0.25;
@@ -89,8 +90,9 @@ pub(crate) struct ArrowLu {
     c: Vec<f64>,     // C of A, K x n row-major
     s: [f64; K * K], // LU of the Schur complement D - C X
     perm: [usize; K],
-    rows: Vec<usize>, // border rows with a nonzero C row
-    cols: Vec<usize>, // border columns with a nonzero B column
+    rows: Vec<usize>,      // border rows with a nonzero C row
+    cols: Vec<usize>,      // border columns with a nonzero B column
+    blk: Option<BlockTri>, // two-field wall laws: 2 x 2 blocks instead of Thomas
 }
 
 impl ArrowLu {
@@ -106,13 +108,47 @@ impl ArrowLu {
             perm: [0; K],
             rows: Vec::with_capacity(K),
             cols: Vec::with_capacity(K),
+            blk: None,
+        }
+    }
+
+    /// Factors for `nodes` nodes of `bs` fields each (`bs` = 1 or 2).
+    pub fn new_blocks(nodes: usize, bs: usize) -> Self {
+        let mut lu = Self::new(nodes * bs);
+        if bs == 2 {
+            lu.blk = Some(BlockTri::new(nodes));
+        }
+        lu
+    }
+
+    /// Solve with the factored field block `T` in place.
+    fn tri_solve(&self, r: &mut [f64]) {
+        match &self.blk {
+            Some(b) => b.solve(r),
+            None => thomas_solve(&self.lo, &self.piv, &self.cp, r),
         }
     }
 
     /// Factor `diag(mass) * shift - J`. `false` if singular.
     pub fn factor(&mut self, jac: &Jac, mass: &[f64], shift: f64) -> bool {
+        debug_assert_eq!(jac.bs == 2, self.blk.is_some());
+        if let Some(b) = &mut self.blk {
+            if !b.factor(&jac.lo, &jac.di, &jac.up, mass, shift) {
+                return false;
+            }
+        } else {
+            // tridiagonal block T = diag(m) shift - J_PP, Thomas without pivoting
+            if !self.factor_thomas(jac, mass, shift) {
+                return false;
+            }
+        }
+        self.factor_border(jac, mass, shift)
+    }
+
+    /// Thomas factors of the scalar tridiagonal block (one field per node).
+    /// `false` at a zero pivot.
+    fn factor_thomas(&mut self, jac: &Jac, mass: &[f64], shift: f64) -> bool {
         let n = self.n;
-        // tridiagonal block T = diag(m) shift - J_PP, Thomas without pivoting
         for i in 0..n {
             self.lo[i] = -jac.lo[i];
             let di = mass[i] * shift - jac.di[i];
@@ -127,6 +163,12 @@ impl ArrowLu {
             self.piv[i] = 1.0 / m;
             self.cp[i] = -jac.up[i] / m;
         }
+        true
+    }
+
+    /// The border: `X = T^{-1} B` and the LU of the Schur complement.
+    fn factor_border(&mut self, jac: &Jac, mass: &[f64], shift: f64) -> bool {
+        let n = self.n;
         // X = T^{-1} B with B = -J_Pb (zero columns skipped)
         self.cols.clear();
         self.rows.clear();
@@ -138,7 +180,6 @@ impl ArrowLu {
                 for i in 0..n {
                     col[i] = -bk[i];
                 }
-                thomas_solve(&self.lo, &self.piv, &self.cp, col);
             }
             let ck = &jac.c[k * n..(k + 1) * n];
             if ck.iter().any(|v| *v != 0.0) {
@@ -147,6 +188,12 @@ impl ArrowLu {
                     self.c[k * n + i] = -ck[i];
                 }
             }
+        }
+        for ci in 0..self.cols.len() {
+            let k = self.cols[ci];
+            let mut col = std::mem::take(&mut self.x);
+            self.tri_solve(&mut col[k * n..(k + 1) * n]);
+            self.x = col;
         }
         // Schur complement S = D - C X with D = shift I - J_bb
         for r in 0..K {
@@ -169,7 +216,7 @@ impl ArrowLu {
     pub fn solve(&mut self, r: &mut [f64]) {
         let n = self.n;
         let (rp, rb) = r.split_at_mut(n);
-        thomas_solve(&self.lo, &self.piv, &self.cp, rp);
+        self.tri_solve(rp);
         for &k in &self.rows {
             let crow = &self.c[k * n..(k + 1) * n];
             rb[k] -= crow.iter().zip(rp.iter()).map(|(a, b)| a * b).sum::<f64>();
@@ -258,10 +305,17 @@ pub(crate) struct Rodas {
 }
 
 impl Rodas {
+    #[cfg(test)]
     pub fn new(n: usize) -> Self {
+        Self::new_blocks(n, 1)
+    }
+
+    /// Work space for `nodes` nodes of `bs` fields each.
+    pub fn new_blocks(nodes: usize, bs: usize) -> Self {
+        let n = nodes * bs;
         let m = n + K;
         Self {
-            lu: ArrowLu::new(n),
+            lu: ArrowLu::new_blocks(nodes, bs),
             u: std::array::from_fn(|_| vec![0.0; m]),
             zs: vec![0.0; m],
             fs: vec![0.0; m],

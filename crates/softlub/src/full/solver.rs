@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::grid::Grid;
 use super::rosenbrock::Rodas;
 use super::steady::newton_pressure;
-use super::thin_film::{Film, Jac, JacWork};
+use super::thin_film::{Film, JacWork};
 use super::{FullOptions, InitialPressure};
 use crate::error::{Error, Result};
 use crate::params::{InitialState, Params, State};
@@ -100,36 +100,77 @@ impl Ctx<'_> {
 fn diagnostics(film: &Film, xi: f64, z: &[f64], pbuf: &mut Vec<f64>) -> Diagnostics {
     let n = film.n();
     let y = &z[n..n + 6];
-    film.full_pressure(&z[..n], y, pbuf);
     // the asymptotic reference values are evaluated at max(Delta, 1e-6): the
     // full model allows Delta <= 0 (the wall indentation exceeds the gap)
     let delta = y[0].max(1e-6);
-    let pmax = pbuf.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let (gap, dmax) = film.gap_and_deflection(z, pbuf);
     let k = film.kappa;
     Diagnostics {
         m_z: 1.0 - 15.0 / 8.0 * k * xi / delta.powf(3.5),
         one_minus_3a: 1.0 - 3.0 * k * film.epsilon * xi / (12.0 * delta.powf(2.5)),
-        deflection_ratio: k * pmax / film.min_gap(pbuf, y[0]),
+        deflection_ratio: dmax / gap,
     }
 }
 
 fn snapshot(film: &Film, t: f64, z: &[f64], pbuf: &mut Vec<f64>) -> Snapshot {
-    let n = film.n();
-    let y = &z[n..n + 6];
-    film.full_pressure(&z[..n], y, pbuf);
-    let h = film
-        .grid
-        .s
-        .iter()
-        .zip(pbuf.iter())
-        .map(|(s, p)| y[0] + s * s + film.kappa * p)
-        .collect();
+    let mut h = Vec::new();
+    film.profiles(z, pbuf, &mut h);
     Snapshot {
         t,
         s: film.grid.s.clone(),
         p: pbuf.clone(),
         h,
     }
+}
+
+/// `max_s |P|` of the state `z`.
+fn max_pressure(film: &Film, z: &[f64]) -> f64 {
+    let (mut p, mut h) = (Vec::new(), Vec::new());
+    film.profiles(z, &mut p, &mut h);
+    p.iter().map(|v| v.abs()).fold(0.0, f64::max)
+}
+
+/// Initial fields of a two-field wall law: the pressure is zero or the rigid
+/// quasi-static one, the deflection the law's steady response to it, then
+/// the pressures of algebraic law rows are made consistent (index-1 DAE).
+fn initial_fields(film: &Film, ip: InitialPressure, z: &mut [f64]) -> Result<()> {
+    let n = film.n();
+    let nb = n / 2;
+    let fail = Error::NoConvergence {
+        what: "consistent initial pressure of the wall law",
+        iterations: 60,
+        parameter: film.kappa,
+    };
+    let mut p = vec![0.0; nb];
+    if ip == InitialPressure::QuasiStatic {
+        let mut rigid = film.clone();
+        rigid.kappa = 0.0;
+        rigid.wall = super::WallLaw::Winkler;
+        newton_pressure(&rigid, &z[n..n + 6], &mut p).ok_or(fail.clone())?;
+    }
+    let mut pb = Vec::new();
+    let mut zf = vec![0.0; n];
+    for i in 0..nb {
+        zf[2 * i] = p[i];
+    }
+    // the steady deflection of the law under this pressure (boundary values from fields2)
+    film.fields2(&zf, &z[n..n + 6], &mut pb);
+    let nn = nb + 2;
+    let g = &film.grid;
+    use super::wall::LocalLaw;
+    let law = film.wall.local(film.kappa).expect("two-field law");
+    for i in 1..nn - 1 {
+        let pp = &pb[..nn];
+        let w = g.w[i];
+        let p_ss = ((pp[i + 1] - pp[i]) / g.d[i] - (pp[i] - pp[i - 1]) / g.d[i - 1]) / w;
+        zf[2 * (i - 1) + 1] = law.static_deflection(pp[i], p_ss);
+    }
+    if law.mass() == 0.0 {
+        film.newton_fields(&z[n..n + 6], &mut zf, true)
+            .ok_or(fail)?;
+    }
+    z[..n].copy_from_slice(&zf);
+    Ok(())
 }
 
 /// Integrate the full model from `initial` to `opts.t_end` or an event.
@@ -153,7 +194,7 @@ pub fn run(
     opts.validate()?;
     full.validate(opts.t_end)?;
     let grid = Grid::new(&full.grid())?;
-    let film = Film::new(grid, params);
+    let film = Film::with_wall(grid, params, full.wall);
     let n = film.n();
     let m = film.dim();
     let xi = params.xi();
@@ -166,7 +207,9 @@ pub fn run(
     let s0 = initial.state();
     let mut z = vec![0.0; m];
     z[n..n + 6].copy_from_slice(&s0.to_array());
-    if params.kappa() == 0.0 || full.initial_pressure == InitialPressure::QuasiStatic {
+    if film.fields() == 2 {
+        initial_fields(&film, full.initial_pressure, &mut z)?;
+    } else if params.kappa() == 0.0 || full.initial_pressure == InitialPressure::QuasiStatic {
         let mut rigid = film.clone();
         rigid.kappa = 0.0;
         let mut p = vec![0.0; n];
@@ -190,8 +233,7 @@ pub fn run(
 
     {
         let mut pb = Vec::with_capacity(n + 2);
-        film.full_pressure(&z[..n], &z[n..n + 6], &mut pb);
-        let g0 = film.min_gap(&pb, z[n]);
+        let g0 = film.gap_and_deflection(&z, &mut pb).0;
         if !(g0 > floor) {
             return Err(Error::InvalidParameter {
                 field: "initial_pressure",
@@ -236,8 +278,8 @@ pub fn run(
     };
     let mut pbuf = Vec::with_capacity(n + 2);
     let mass = film.mass();
-    let mut rod = Rodas::new(n);
-    let mut jac = Jac::zeros(n);
+    let mut rod = Rodas::new_blocks(n / film.fields(), film.fields());
+    let mut jac = film.jac_zeros();
     let mut jw = JacWork::new(&film);
     let mut f0 = vec![0.0; m];
     let mut f1 = vec![0.0; m];
@@ -302,7 +344,7 @@ pub fn run(
             });
         }
         // the contact zone has width about sqrt(min H): want >= 5 grid spacings across it
-        let width = film.min_gap(pbuf, z[n]).max(0.0).sqrt();
+        let width = film.gap_and_deflection(z, pbuf).0.max(0.0).sqrt();
         let dmin = film.grid.min_spacing();
         if width < 5.0 * dmin && !warnings.iter().any(|w| w.code == "under_resolved") {
             warnings.push(Warning {
@@ -343,10 +385,7 @@ pub fn run(
     let mut breakdown = None;
     let mut stop_reason = StopReason::EndTime;
     let mut consecutive_rejects = 0usize;
-    let gmin = |z: &[f64], pbuf: &mut Vec<f64>| -> f64 {
-        film.full_pressure(&z[..n], &z[n..n + 6], pbuf);
-        film.min_gap(pbuf, z[n])
-    };
+    let gmin = |z: &[f64], pbuf: &mut Vec<f64>| -> f64 { film.gap_and_deflection(z, pbuf).0 };
 
     while ti < targets.len() {
         if need_jac {
@@ -354,7 +393,7 @@ pub fn run(
             if !f_ok || !film.jacobian(&z, &mut jac, &mut jw) {
                 // cannot evaluate at an accepted state: should not happen
                 let mg = gmin(&z, &mut pbuf);
-                let pmax = pbuf.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                let pmax = max_pressure(&film, &z);
                 breakdown = Some(Breakdown {
                     t,
                     h,
@@ -387,7 +426,7 @@ pub fn run(
             h = hs * fac;
             if h < 1e-14 * t.max(1.0) || consecutive_rejects > 60 {
                 let mg = gmin(&z, &mut pbuf);
-                let pmax = pbuf.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                let pmax = max_pressure(&film, &z);
                 breakdown = Some(Breakdown {
                     t,
                     h,

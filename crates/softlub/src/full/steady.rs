@@ -13,6 +13,7 @@ use std::f64::consts::PI;
 use super::forces::{integrals, Forces};
 use super::grid::{Grid, GridOptions};
 use super::thin_film::Film;
+use super::wall::WallLaw;
 use crate::error::{check, finite, Error, Result};
 use crate::params::Params;
 
@@ -115,12 +116,42 @@ pub fn steady_forces(
     epsilon: f64,
     grid: &GridOptions,
 ) -> Result<SteadyForces> {
+    steady_forces_on(
+        &WallLaw::Winkler,
+        delta,
+        x_dot,
+        theta_dot,
+        kappa,
+        epsilon,
+        grid,
+    )
+}
+
+/// [`steady_forces`] on a wall with any [`WallLaw`]. The `asymptotic` drags
+/// are Eq. (3drag) for Winkler, and the law's first-order small-compliance
+/// drags ([`super::wall::first_order_drags`]) for the others.
+///
+/// # Errors
+/// As [`steady_forces`], and an invalid law parameter.
+pub fn steady_forces_on(
+    wall: &WallLaw,
+    delta: f64,
+    x_dot: f64,
+    theta_dot: f64,
+    kappa: f64,
+    epsilon: f64,
+    grid: &GridOptions,
+) -> Result<SteadyForces> {
     check("delta", delta, "(0, inf)", |d| d > 0.0)?;
     finite("x_dot", x_dot, "finite")?;
     finite("theta_dot", theta_dot, "finite")?;
+    wall.validate()?;
     let params = Params::new(0.0, 1.0, kappa, epsilon)?;
     let grid = Grid::new(grid)?;
     let y = [delta, 0.0, 0.0, 0.0, x_dot, theta_dot];
+    if wall.fields() == 2 && kappa > 0.0 {
+        return steady_two_field(wall, &grid, &params, &y);
+    }
     let mut film = Film::new(grid, &params);
     let n = film.n();
     // rigid solution first (linear: one Newton step)
@@ -170,6 +201,91 @@ pub fn steady_forces(
         full: Forces::from_integrals(&ints, epsilon),
         asymptotic: Forces::asymptotic(delta, [0.0, x_dot, theta_dot], [0.0; 3], kappa, epsilon),
         deflection_ratio: kappa * pmax / delta,
+        newton_iterations: iters,
+    })
+}
+
+/// Steady forces of a two-field wall law: the rigid pressure, then Newton
+/// on the field rows with continuation in kappa.
+fn steady_two_field(
+    wall: &WallLaw,
+    grid: &Grid,
+    params: &Params,
+    y: &[f64; 6],
+) -> Result<SteadyForces> {
+    use super::wall::LocalLaw;
+    let kappa = params.kappa();
+    let epsilon = params.epsilon();
+    let mut rigid = Film::new(grid.clone(), &params.with_kappa(0.0)?);
+    rigid.kappa = 0.0;
+    let nb = grid.len() - 2;
+    let mut p = vec![0.0; nb];
+    let mut iters = newton_pressure(&rigid, y, &mut p).ok_or(Error::NoConvergence {
+        what: "steady pressure (kappa = 0)",
+        iterations: 60,
+        parameter: 0.0,
+    })?;
+    let mut film = Film::with_wall(grid.clone(), params, *wall);
+    let mut zf = vec![0.0; 2 * nb];
+    for i in 0..nb {
+        zf[2 * i] = p[i];
+    }
+    let mut done = 0.0;
+    let mut dk = kappa.min(1e-3);
+    let mut buf = Vec::new();
+    while done < kappa {
+        let target = (done + dk).min(kappa);
+        film.kappa = target;
+        // guess: keep P, scale the deflection to the new compliance
+        let mut trial = zf.clone();
+        if done == 0.0 {
+            film.fields2(&trial, y, &mut buf);
+            let law = film.wall.local(target).expect("two-field law");
+            let nn = nb + 2;
+            for i in 1..nn - 1 {
+                let pp = &buf[..nn];
+                let p_ss = ((pp[i + 1] - pp[i]) / grid.d[i] - (pp[i] - pp[i - 1]) / grid.d[i - 1])
+                    / grid.w[i];
+                trial[2 * (i - 1) + 1] = law.static_deflection(pp[i], p_ss);
+            }
+        } else {
+            for i in 0..nb {
+                trial[2 * i + 1] *= target / done;
+            }
+        }
+        match film.newton_fields(y, &mut trial, false) {
+            Some(it) => {
+                iters += it;
+                zf = trial;
+                done = target;
+                dk *= 2.0;
+            }
+            None => {
+                dk *= 0.25;
+                if dk < 1e-6 * kappa {
+                    return Err(Error::NoConvergence {
+                        what: "steady pressure (continuation in kappa)",
+                        iterations: iters,
+                        parameter: target,
+                    });
+                }
+            }
+        }
+    }
+    film.kappa = kappa;
+    let mut z = zf.clone();
+    z.extend_from_slice(y);
+    z.push(0.0);
+    let forces = film.forces(&z).ok_or(Error::NoConvergence {
+        what: "steady pressure (gap not positive)",
+        iterations: iters,
+        parameter: kappa,
+    })?;
+    let dmax = (0..nb).map(|i| zf[2 * i + 1].abs()).fold(0.0, f64::max);
+    Ok(SteadyForces {
+        full: forces,
+        asymptotic: super::wall::first_order_drags(wall, y[0], y[4], y[5], kappa, epsilon),
+        deflection_ratio: dmax / y[0],
         newton_iterations: iters,
     })
 }

@@ -27,6 +27,8 @@ use std::f64::consts::PI;
 
 use super::forces::{integral_gradients, integrals, rigid_pressure, tails, Forces, Integrals};
 use super::grid::Grid;
+use super::two_field::TwoWork;
+use super::wall::WallLaw;
 use crate::params::Params;
 
 /// Size of the dense border: 6 rigid-body unknowns and `Q`.
@@ -40,13 +42,20 @@ pub(crate) struct Film {
     pub xi: f64,
     pub epsilon: f64,
     pub alpha: f64,
+    /// The wall law; Winkler keeps the one-field discretisation of this
+    /// module, the others use [`super::two_field`].
+    pub wall: WallLaw,
 }
 
 /// A Jacobian with arrowhead structure: tridiagonal pressure block
 /// (`lo`, `di`, `up`), dense border columns `b` (`n x K`, column-major),
 /// dense border rows `c` (`K x n`, row-major) and corner `d` (`K x K`, row-major).
+///
+/// With two fields per node (`bs = 2`) the pressure block is block
+/// tridiagonal: `lo`, `di`, `up` hold row-major 2 x 2 blocks, 4 entries per node.
 #[derive(Debug, Clone)]
 pub(crate) struct Jac {
+    pub bs: usize,
     pub lo: Vec<f64>,
     pub di: Vec<f64>,
     pub up: Vec<f64>,
@@ -56,11 +65,19 @@ pub(crate) struct Jac {
 }
 
 impl Jac {
+    #[cfg(test)]
     pub fn zeros(n: usize) -> Self {
+        Self::zeros_blocks(n, 1)
+    }
+    /// Zeros for `nodes` nodes of `bs` fields each.
+    pub fn zeros_blocks(nodes: usize, bs: usize) -> Self {
+        let n = nodes * bs;
+        let nb = nodes * bs * bs;
         Self {
-            lo: vec![0.0; n],
-            di: vec![0.0; n],
-            up: vec![0.0; n],
+            bs,
+            lo: vec![0.0; nb],
+            di: vec![0.0; nb],
+            up: vec![0.0; nb],
             b: vec![0.0; n * K],
             c: vec![0.0; K * n],
             d: vec![0.0; K * K],
@@ -69,17 +86,27 @@ impl Jac {
     /// Dense copy (tests only).
     #[cfg(test)]
     pub fn dense(&self) -> Vec<Vec<f64>> {
-        let n = self.di.len();
+        let bs = self.bs;
+        let n = self.di.len() / bs;
+        let nodes = n / bs;
         let m = n + K;
         let mut a = vec![vec![0.0; m]; m];
+        for node in 0..nodes {
+            for r in 0..bs {
+                for c in 0..bs {
+                    let q = node * bs * bs + r * bs + c;
+                    let (row, col) = (node * bs + r, node * bs + c);
+                    a[row][col] = self.di[q];
+                    if node > 0 {
+                        a[row][col - bs] = self.lo[q];
+                    }
+                    if node + 1 < nodes {
+                        a[row][col + bs] = self.up[q];
+                    }
+                }
+            }
+        }
         for i in 0..n {
-            a[i][i] = self.di[i];
-            if i > 0 {
-                a[i][i - 1] = self.lo[i];
-            }
-            if i + 1 < n {
-                a[i][i + 1] = self.up[i];
-            }
             for k in 0..K {
                 a[i][n + k] = self.b[k * n + i];
                 a[n + k][i] = self.c[k * n + i];
@@ -96,18 +123,84 @@ impl Jac {
 
 impl Film {
     pub fn new(grid: Grid, params: &Params) -> Self {
+        Self::with_wall(grid, params, WallLaw::Winkler)
+    }
+
+    /// The film on a wall with law `wall` (at `kappa = 0` every law is the
+    /// rigid wall, discretised with the one-field Winkler scheme).
+    pub fn with_wall(grid: Grid, params: &Params, wall: WallLaw) -> Self {
         Self {
             grid,
             kappa: params.kappa(),
             xi: params.xi(),
             epsilon: params.epsilon(),
             alpha: params.alpha(),
+            wall: if params.kappa() == 0.0 {
+                WallLaw::Winkler
+            } else {
+                wall
+            },
         }
     }
 
-    /// Number of interior pressure unknowns `N - 2`.
+    /// Nodal fields of the discretisation (1 or 2).
+    pub fn fields(&self) -> usize {
+        self.wall.fields()
+    }
+
+    /// Number of field unknowns: `fields * (N - 2)`.
     pub fn n(&self) -> usize {
-        self.grid.len() - 2
+        self.fields() * (self.grid.len() - 2)
+    }
+
+    /// An empty Jacobian of the right block structure.
+    pub fn jac_zeros(&self) -> Jac {
+        Jac::zeros_blocks(self.grid.len() - 2, self.fields())
+    }
+
+    /// Nodal pressure and gap `H` at every grid node (boundary included) of
+    /// the state `z`, for any wall law.
+    pub fn profiles(&self, z: &[f64], p: &mut Vec<f64>, h: &mut Vec<f64>) {
+        let n = self.n();
+        let y = &z[n..n + 6];
+        let nn = self.grid.len();
+        if self.fields() == 2 {
+            let mut buf = Vec::new();
+            self.fields2(&z[..n], y, &mut buf);
+            p.clear();
+            p.extend_from_slice(&buf[..nn]);
+            h.clear();
+            h.extend((0..nn).map(|i| y[0] + self.grid.s[i] * self.grid.s[i] + buf[nn + i]));
+        } else {
+            self.full_pressure(&z[..n], y, p);
+            h.clear();
+            h.extend(
+                self.grid
+                    .s
+                    .iter()
+                    .zip(p.iter())
+                    .map(|(s, p)| y[0] + s * s + self.kappa * p),
+            );
+        }
+    }
+
+    /// Minimum gap `min_s H` and largest wall deflection `max_s |d|` of the state `z`.
+    pub fn gap_and_deflection(&self, z: &[f64], pbuf: &mut Vec<f64>) -> (f64, f64) {
+        let n = self.n();
+        let y = &z[n..n + 6];
+        if self.fields() == 2 {
+            let nn = self.grid.len();
+            self.fields2(&z[..n], y, pbuf);
+            let d = &pbuf[nn..];
+            let g = (0..nn)
+                .map(|i| y[0] + self.grid.s[i] * self.grid.s[i] + d[i])
+                .fold(f64::INFINITY, f64::min);
+            (g, d.iter().map(|v| v.abs()).fold(0.0, f64::max))
+        } else {
+            self.full_pressure(&z[..n], y, pbuf);
+            let pmax = pbuf.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            (self.min_gap(pbuf, y[0]), self.kappa * pmax)
+        }
     }
 
     /// Length of `z`.
@@ -117,6 +210,9 @@ impl Film {
 
     /// Diagonal of the mass matrix.
     pub fn mass(&self) -> Vec<f64> {
+        if self.fields() == 2 {
+            return self.mass2();
+        }
         let n = self.n();
         let mut m = vec![1.0; n + K];
         for i in 0..n {
@@ -199,6 +295,9 @@ impl Film {
     /// Right-hand side `F(z)`; `false` if the gap is not positive or a value
     /// is not finite (the step is then rejected).
     pub fn rhs(&self, z: &[f64], f: &mut [f64], pbuf: &mut Vec<f64>) -> bool {
+        if self.fields() == 2 {
+            return self.rhs2(z, f, pbuf);
+        }
         let n = self.n();
         let y = &z[n..n + 6];
         self.full_pressure(&z[..n], y, pbuf);
@@ -223,6 +322,9 @@ impl Film {
     /// differences). `false` if an evaluation failed. Costs about two
     /// right-hand sides.
     pub fn jacobian(&self, z: &[f64], jac: &mut Jac, work: &mut JacWork) -> bool {
+        if let Some(two) = work.two.as_mut() {
+            return self.jacobian2(z, jac, two);
+        }
         let n = self.n();
         let y = &z[n..n + 6];
         self.full_pressure(&z[..n], y, &mut work.p);
@@ -416,6 +518,11 @@ impl Film {
     /// over the interior cells.
     pub fn volume(&self, z: &[f64]) -> f64 {
         let n = self.n();
+        if self.fields() == 2 {
+            return (0..n / 2)
+                .map(|i| self.grid.w[i + 1] * (z[n] + z[2 * i + 1]))
+                .sum();
+        }
         (0..n)
             .map(|i| self.grid.w[i + 1] * (z[n] + self.kappa * z[i]))
             .sum()
@@ -424,6 +531,9 @@ impl Film {
     /// Forces at a state.
     #[allow(dead_code)]
     pub fn forces(&self, z: &[f64]) -> Option<Forces> {
+        if self.fields() == 2 {
+            return self.forces2(z);
+        }
         let n = self.n();
         let y = &z[n..n + 6];
         let mut p = Vec::with_capacity(n + 2);
@@ -440,12 +550,14 @@ pub(crate) struct JacWork {
     gp: Vec<f64>,
     gsp: Vec<f64>,
     guz: Vec<f64>,
+    two: Option<TwoWork>,
 }
 
 impl JacWork {
     pub fn new(film: &Film) -> Self {
         let n = film.n();
         Self {
+            two: (film.fields() == 2).then(|| TwoWork::new(film.dim())),
             p: Vec::with_capacity(n + 2),
             f1: vec![0.0; n + K],
             gp: vec![0.0; n],

@@ -1,0 +1,249 @@
+//! Tests of the wall laws in the full model: the two-field Jacobian, each
+//! law's limits, fluid-volume conservation and the small-compliance forces
+//! against their closed forms (`docs/wall-laws.md`).
+
+use std::f64::consts::PI;
+
+use super::steady::steady_forces_on;
+use super::thin_film::{Film, Jac, JacWork, K};
+use super::wall::WallLaw;
+use super::*;
+use crate::params::{InitialState, Params, State};
+use crate::solve::{Output, SolveOptions};
+
+fn grid(n: usize, l: f64) -> GridOptions {
+    GridOptions {
+        n_grid: n,
+        half_width: l,
+        core_width: 1.0,
+    }
+}
+
+const LAWS: [WallLaw; 4] = [
+    WallLaw::Incompressible,
+    WallLaw::KelvinVoigt { tau: 0.5 },
+    WallLaw::KelvinVoigt { tau: 0.0 },
+    WallLaw::Poroelastic {
+        tau_p: 0.7,
+        phi: 0.3,
+        beta: 0.1,
+    },
+];
+
+/// Largest relative difference between the assembled two-field Jacobian and
+/// a dense central-difference Jacobian of the right-hand side.
+fn jacobian_error(wall: WallLaw) -> f64 {
+    let g = super::grid::Grid::new(&grid(21, 10.0)).unwrap();
+    let params = Params::new(0.5, 0.7, 0.3, 0.1).unwrap();
+    let film = Film::with_wall(g, &params, wall);
+    let n = film.n();
+    let m = n + K;
+    let mut z = vec![0.0; m];
+    for i in 0..n / 2 {
+        let s = film.grid.s[i + 1];
+        z[2 * i] = 0.8 * s / (1.0 + s * s).powi(2) + 0.1 / (1.0 + s * s);
+        z[2 * i + 1] = 0.3 * (0.5 * s + 0.2) / (1.0 + s * s).powi(2);
+    }
+    z[n..n + 6].copy_from_slice(&[0.8, 0.3, 0.1, -0.4, 1.5, 0.7]);
+    let mut jac = film.jac_zeros();
+    let mut work = JacWork::new(&film);
+    assert!(film.jacobian(&z, &mut jac, &mut work));
+    let a = jac.dense();
+    let mut pb = Vec::new();
+    let (mut f1, mut f2) = (vec![0.0; m], vec![0.0; m]);
+    let mut zz = z.clone();
+    let mut worst: f64 = 0.0;
+    let mut at = (0, 0);
+    for k in 0..m {
+        let e = 1e-6 * (1.0 + z[k].abs());
+        zz[k] = z[k] + e;
+        assert!(film.rhs(&zz, &mut f1, &mut pb));
+        zz[k] = z[k] - e;
+        assert!(film.rhs(&zz, &mut f2, &mut pb));
+        zz[k] = z[k];
+        for i in 0..m {
+            let fd = (f1[i] - f2[i]) / (2.0 * e);
+            let e = (fd - a[i][k]).abs() / (1.0 + fd.abs());
+            if e > worst {
+                worst = e;
+                at = (i, k);
+            }
+        }
+    }
+    eprintln!(
+        "{wall:?}: worst {worst:e} at row {} col {} of n = {n}",
+        at.0, at.1
+    );
+    worst
+}
+
+/// The block-structured two-field Jacobian (colored differences, analytic
+/// border rows) equals a dense central-difference Jacobian, for every law
+/// (so the sparsity pattern and the border rows are right).
+#[test]
+fn two_field_jacobian_matches_finite_differences() {
+    for wall in LAWS {
+        let worst = jacobian_error(wall);
+        assert!(
+            worst < 2e-5,
+            "{wall:?}: worst relative Jacobian error {worst}"
+        );
+    }
+    let _ = Jac::zeros_blocks(1, 2);
+}
+
+fn run_law(wall: WallLaw, kappa: f64, t_end: f64, n: usize) -> FullRun {
+    let p = Params::new(0.0, 1.0, kappa, 0.1).unwrap();
+    let s = State {
+        delta: 1.0,
+        x_g: 0.0,
+        theta: 0.0,
+        delta_dot: -0.5,
+        x_g_dot: 1.0,
+        theta_dot: 0.3,
+    };
+    let opts = SolveOptions {
+        t_end,
+        output: Output::Uniform(5),
+        ..SolveOptions::default()
+    };
+    let fo = FullOptions {
+        n_grid: n,
+        wall,
+        rtol: Some(1e-9),
+        atol: Some(1e-12),
+        ..FullOptions::default()
+    };
+    run(&p, InitialState::new(s).unwrap(), &opts, &fo).unwrap()
+}
+
+fn max_state_diff(a: &FullRun, b: &FullRun) -> f64 {
+    a.trajectory
+        .samples
+        .iter()
+        .zip(&b.trajectory.samples)
+        .map(|(x, y)| {
+            let (u, v) = (x.state.to_array(), y.state.to_array());
+            (0..6).map(|i| (u[i] - v[i]).abs()).fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The fluid volume in the domain changes only by the boundary fluxes, for
+/// every law (to solver round-off: the scheme is conservative by construction).
+#[test]
+fn fluid_volume_is_conserved_for_every_law() {
+    for wall in LAWS.iter().copied().chain([WallLaw::Winkler]) {
+        let r = run_law(wall, 0.2, 2.0, 101);
+        assert_eq!(r.trajectory.stop.reason.name(), "end_time", "{wall:?}");
+        assert!(
+            r.mass_defect < 1e-10,
+            "{wall:?}: mass defect {}",
+            r.mass_defect
+        );
+    }
+}
+
+/// Kelvin–Voigt at tau = 0 is Winkler (through the two-field scheme), and
+/// small tau departs from it linearly in tau.
+#[test]
+fn kelvin_voigt_tends_to_winkler_as_tau_vanishes() {
+    let w = run_law(WallLaw::Winkler, 0.2, 2.0, 101);
+    let kv0 = run_law(WallLaw::KelvinVoigt { tau: 0.0 }, 0.2, 2.0, 101);
+    let d0 = max_state_diff(&w, &kv0);
+    assert!(d0 < 1e-7, "tau = 0 vs Winkler: {d0}");
+    let d1 = max_state_diff(
+        &w,
+        &run_law(WallLaw::KelvinVoigt { tau: 1e-2 }, 0.2, 2.0, 101),
+    );
+    let d2 = max_state_diff(
+        &w,
+        &run_law(WallLaw::KelvinVoigt { tau: 2e-2 }, 0.2, 2.0, 101),
+    );
+    let ratio = d2 / d1;
+    assert!(d1 > 1e-6 && (ratio - 2.0).abs() < 0.2, "d1 {d1} d2 {d2}");
+}
+
+/// The poroelastic law's two ends are the two mappings of kappa of
+/// section V: tau_p -> 0 is the drained wall ((1 - phi) kappa), tau_p -> inf
+/// the undrained one (beta kappa / phi), each a Winkler wall.
+#[test]
+fn poroelastic_ends_are_the_drained_and_undrained_walls() {
+    let (phi, beta, kappa) = (0.3, 0.2, 0.2);
+    let drained = run_law(WallLaw::Winkler, (1.0 - phi) * kappa, 2.0, 101);
+    let undrained = run_law(WallLaw::Winkler, beta * kappa / phi, 2.0, 101);
+    let po = |tau_p| run_law(WallLaw::Poroelastic { tau_p, phi, beta }, kappa, 2.0, 101);
+    let e0 = max_state_diff(&drained, &po(0.0));
+    assert!(e0 < 1e-7, "tau_p = 0 vs drained: {e0}");
+    // large tau_p: relaxation of order T / tau_p
+    let e1 = max_state_diff(&undrained, &po(1e4));
+    let e2 = max_state_diff(&undrained, &po(2e4));
+    assert!(e1 < 1e-3 && (e1 / e2 - 2.0).abs() < 0.2, "e1 {e1} e2 {e2}");
+}
+
+/// Small-compliance lift of the incompressible layer at Delta = X_G' = 1:
+/// 45 pi kappa / 16 with relative error O(kappa^2) (the lift is even in the
+/// sliding speed, so the O(kappa^2) term of the lift vanishes): the errors at
+/// kappa, 2 kappa, 3 kappa grow like kappa^2 (successive differences in the
+/// ratio 5 : 3) above the discretisation error (N = 801).
+#[test]
+fn incompressible_small_compliance_lift() {
+    let g = grid(801, 40.0);
+    let rel = |kappa: f64| {
+        let f = steady_forces_on(&WallLaw::Incompressible, 1.0, 1.0, 0.0, kappa, 0.1, &g).unwrap();
+        let exact = 45.0 * PI / 16.0 * kappa;
+        assert!((f.asymptotic.d_perp - exact).abs() < 1e-12 * exact);
+        (f.full.d_perp - exact) / exact
+    };
+    let k = 1e-3;
+    let (e1, e2, e3) = (rel(k), rel(2.0 * k), rel(3.0 * k));
+    let ratio = (e3 - e2) / (e2 - e1);
+    let gamma = (e2 - e1) / (3.0 * k * k);
+    let intercept = e1 - gamma * k * k;
+    assert!(e1.abs() < 2e-3, "{e1}");
+    assert!(
+        (ratio - 5.0 / 3.0).abs() < 0.15,
+        "{e1} {e2} {e3}: ratio {ratio}"
+    );
+    assert!(intercept.abs() < 1e-3, "discretisation error {intercept}");
+}
+
+/// Kelvin–Voigt at small kappa and small a = tau X_G': the tangential drags
+/// at first order in a and the lift correction at O(a^2) against their
+/// closed forms. Differences to tau = 0 cancel the discretisation error of
+/// the rigid part and the O(kappa^2) Winkler terms; the remaining relative
+/// error is O(a^2), the next term of the expansion.
+#[test]
+fn kelvin_voigt_small_compliance_drags() {
+    let g = grid(801, 40.0);
+    let kappa = 1e-3;
+    let eps = 0.1;
+    let at = |tau: f64| {
+        let wall = WallLaw::KelvinVoigt { tau };
+        steady_forces_on(&wall, 1.0, 1.0, 0.0, kappa, eps, &g).unwrap()
+    };
+    let f0 = at(0.0);
+    let rel = |tau: f64| {
+        let f = at(tau);
+        let (a, a0) = (f.asymptotic, f0.asymptotic);
+        let r = |x: f64, x0: f64, y: f64, y0: f64| ((x - x0) - (y - y0)) / (y - y0);
+        [
+            r(f.full.d_perp, f0.full.d_perp, a.d_perp, a0.d_perp),
+            r(f.full.d_p_par, f0.full.d_p_par, a.d_p_par, a0.d_p_par),
+            r(
+                f.full.d_sigma_par,
+                f0.full.d_sigma_par,
+                a.d_sigma_par,
+                a0.d_sigma_par,
+            ),
+        ]
+    };
+    let (r1, r2) = (rel(0.025), rel(0.05));
+    for c in 1..3 {
+        assert!(r1[c].abs() < 0.01 && r2[c].abs() < 0.03, "{r1:?} {r2:?}");
+        let ratio = r2[c] / r1[c];
+        assert!((2.8..5.5).contains(&ratio), "O(a^2) scaling: {r1:?} {r2:?}");
+    }
+    assert!(r2[0].abs() < 0.05, "lift {r2:?}");
+    assert!(rel(0.1)[0].abs() < 0.15, "lift at a = 0.1");
+}
