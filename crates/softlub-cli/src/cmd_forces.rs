@@ -4,9 +4,10 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::{json, Value};
-use softlub::full::{steady_forces, GridOptions, SteadyForces};
+use softlub::full::{steady_forces_on, torque_free, GridOptions, SteadyForces, WallLaw};
 
 use crate::cmd_run::jnum;
+use crate::setup::WallArgs;
 
 /// Arguments of `softlub forces`.
 #[derive(Debug, Clone, Args)]
@@ -39,13 +40,24 @@ pub struct ForcesArgs {
     /// Print JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Solve for the spin Theta' at which the torque vanishes (given Delta
+    /// and X_G'; --theta-dot is then not used) and report the drags there.
+    #[arg(long)]
+    pub torque_free: bool,
+    #[command(flatten)]
+    pub wall: WallArgs,
+    /// Draw the lift over compliance, D_perp / kappa, against kappa in
+    /// (0, --kappa] for every local wall law (full steady solutions and the
+    /// small-compliance closed forms) to this PNG or SVG file.
+    #[arg(long)]
+    pub plot_lift: Option<std::path::PathBuf>,
 }
 
 /// The JSON document printed by `softlub forces --json`: keys `d_perp`,
 /// `d_p_par`, `d_sigma_par`, `asymptotic.{d_perp, d_p_par, d_sigma_par}`,
 /// `deflection_ratio`, `input`.
 pub fn forces_json(a: &ForcesArgs, f: &SteadyForces) -> Value {
-    json!({
+    let mut v = json!({
             "d_perp": jnum(f.full.d_perp),
             "d_p_par": jnum(f.full.d_p_par),
             "d_sigma_par": jnum(f.full.d_sigma_par),
@@ -60,26 +72,174 @@ pub fn forces_json(a: &ForcesArgs, f: &SteadyForces) -> Value {
                 "kappa": a.kappa, "epsilon": a.epsilon,
                 "n_grid": a.n_grid, "half_width": a.half_width,
             },
-    })
+    });
+    if let Ok(Ok(Value::Object(law))) = a.wall.law().map(serde_json::to_value) {
+        // the law's name under "wall" and its parameters beside it
+        for (k, x) in law {
+            v["input"][k] = x;
+        }
+    }
+    v
 }
 
-/// Entry point of `softlub forces`.
-pub fn run(a: &ForcesArgs) -> Result<()> {
+/// The drags of `a`: at the given spin, or at the torque-free spin (then
+/// also returned).
+pub fn compute(a: &ForcesArgs) -> Result<(SteadyForces, Option<f64>, WallLaw)> {
     let grid = GridOptions {
         n_grid: a.n_grid,
         half_width: a.half_width,
         ..GridOptions::default()
     };
-    let f = steady_forces(a.delta, a.x_dot, a.theta_dot, a.kappa, a.epsilon, &grid)
-        .context("steady forces")?;
+    let law = a.wall.law()?;
+    if a.torque_free {
+        let t = torque_free(&law, a.delta, a.x_dot, a.kappa, a.epsilon, &grid)
+            .context("torque-free spin")?;
+        return Ok((t.forces, Some(t.theta_dot), law));
+    }
+    let f = steady_forces_on(
+        &law,
+        a.delta,
+        a.x_dot,
+        a.theta_dot,
+        a.kappa,
+        a.epsilon,
+        &grid,
+    )
+    .context("steady forces")?;
+    Ok((f, None, law))
+}
+
+/// The laws drawn by `--plot-lift` (Kelvin–Voigt and poroelastic with the
+/// given `--tau` / `--tau-p`, defaults 0.1 and 1).
+fn plotted_laws(a: &ForcesArgs) -> Vec<WallLaw> {
+    let d = softlub::full::wall::WallParams::default();
+    vec![
+        WallLaw::Winkler,
+        WallLaw::Incompressible,
+        WallLaw::KelvinVoigt {
+            tau: a.wall.tau.unwrap_or(0.1),
+        },
+        WallLaw::Poroelastic {
+            tau_p: a.wall.tau_p.unwrap_or(d.tau_p),
+            phi: a.wall.phi.unwrap_or(d.phi),
+            beta_m: a.wall.beta_m.unwrap_or(d.beta_m),
+        },
+    ]
+}
+
+/// The lift-over-compliance figure of `--plot-lift`.
+fn lift_figure(a: &ForcesArgs) -> Result<crate::plot::Figure> {
+    use crate::plot::{Corner, Curve, Figure, Panel, RefLine, Rgb, Stroke};
+    let grid = GridOptions {
+        n_grid: a.n_grid,
+        half_width: a.half_width,
+        ..GridOptions::default()
+    };
+    if a.kappa.is_nan() || a.kappa <= 0.0 {
+        anyhow::bail!("--plot-lift needs --kappa > 0 (the largest compliance drawn)");
+    }
+    let colors = [Rgb::BLUE, Rgb::ORANGE, Rgb::GREEN, Rgb::RED];
+    let mut panel = Panel::new("lift over compliance", "compliance kappa", "D_perp / kappa");
+    panel.legend = Corner::UpperRight;
+    let mut notes = Vec::new();
+    for (law, color) in plotted_laws(a).into_iter().zip(colors) {
+        let mut pts = Vec::new();
+        for j in 1..=16 {
+            let k = a.kappa * j as f64 / 16.0;
+            match steady_forces_on(&law, a.delta, a.x_dot, a.theta_dot, k, a.epsilon, &grid) {
+                Ok(f) => pts.push((k, f.full.d_perp / k)),
+                Err(e) => {
+                    notes.push(format!(
+                        "{}: no steady solution from kappa = {k}: {e}",
+                        law.name()
+                    ));
+                    break;
+                }
+            }
+        }
+        let first = softlub::full::wall::first_order_drags(
+            &law,
+            a.delta,
+            a.x_dot,
+            a.theta_dot,
+            1.0,
+            a.epsilon,
+        )
+        .d_perp
+            - softlub::full::wall::first_order_drags(
+                &law,
+                a.delta,
+                a.x_dot,
+                a.theta_dot,
+                0.0,
+                a.epsilon,
+            )
+            .d_perp;
+        let label = match law {
+            WallLaw::KelvinVoigt { tau } => format!("kelvin-voigt, tau = {tau}"),
+            WallLaw::Poroelastic { tau_p, .. } => format!("poroelastic, tau_p = {tau_p}"),
+            l => l.name().to_string(),
+        };
+        panel.curves.push(Curve::new(label.clone(), pts, color));
+        panel.lines.push(RefLine::h(
+            format!("{label}: small-kappa limit"),
+            first,
+            color,
+            Stroke::Dashed,
+        ));
+    }
+    notes.push(
+        "solid: full steady thin-film solutions; dashed: the small-compliance closed forms \
+         (docs/wall-laws.md); the Kelvin-Voigt and poroelastic limits are the expansions in tau X_G'"
+            .to_string(),
+    );
+    Ok(Figure {
+        title: "Steady lift against wall compliance, by wall law".to_string(),
+        subtitle: format!(
+            "Delta = {}, X_G' = {}, Theta' = {}, epsilon = {} (N = {}, L = {})",
+            a.delta, a.x_dot, a.theta_dot, a.epsilon, a.n_grid, a.half_width
+        ),
+        panels: vec![panel],
+        columns: 1,
+        notes,
+        panel_size: (900, 560),
+    })
+}
+
+/// Entry point of `softlub forces`.
+pub fn run(a: &ForcesArgs) -> Result<()> {
+    if let Some(path) = &a.plot_lift {
+        crate::plot::save(&lift_figure(a)?, path)?;
+        println!("wrote {}", path.display());
+        return Ok(());
+    }
+    let (f, spin, law) = compute(a)?;
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&forces_json(a, &f))?);
+        let mut v = forces_json(a, &f);
+        if let Some(om) = spin {
+            v["theta_dot"] = jnum(om);
+            v["input"]["torque_free"] = Value::Bool(true);
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
+        let om = spin.unwrap_or(a.theta_dot);
         println!(
-            "steady motion: Delta = {}, X_G' = {}, Theta' = {}, kappa = {}, epsilon = {} (N = {}, L = {})",
-            a.delta, a.x_dot, a.theta_dot, a.kappa, a.epsilon, a.n_grid, a.half_width
+            "steady motion: Delta = {}, X_G' = {}, Theta' = {om}{}, kappa = {}, epsilon = {}, wall {} (N = {}, L = {})",
+            a.delta,
+            a.x_dot,
+            if spin.is_some() { " (torque-free)" } else { "" },
+            a.kappa,
+            a.epsilon,
+            law.name(),
+            a.n_grid,
+            a.half_width
         );
-        println!("{:<14} {:>16} {:>16}", "", "full", "asymptotic (3drag)");
+        let asym = if law == WallLaw::Winkler {
+            "asymptotic (3drag)"
+        } else {
+            "first order"
+        };
+        println!("{:<14} {:>16} {:>16}", "", "full", asym);
         for (name, x, y) in [
             ("D_perp", f.full.d_perp, f.asymptotic.d_perp),
             ("D_p_par", f.full.d_p_par, f.asymptotic.d_p_par),
@@ -88,7 +248,12 @@ pub fn run(a: &ForcesArgs) -> Result<()> {
             println!("{name:<14} {x:>16.8e} {y:>16.8e}");
         }
         println!(
-            "wall deflection kappa max|P| / Delta = {:.4}{}",
+            "wall deflection {} / Delta = {:.4}{}",
+            if law == WallLaw::Winkler {
+                "kappa max|P|"
+            } else {
+                "max|d|"
+            },
             f.deflection_ratio,
             if f.deflection_ratio > 0.1 {
                 "  (large: the first-order theory is not reliable)"
@@ -137,7 +302,8 @@ mod tests {
             half_width: a.half_width,
             ..GridOptions::default()
         };
-        let f = steady_forces(a.delta, a.x_dot, a.theta_dot, a.kappa, a.epsilon, &g).unwrap();
+        let f = softlub::full::steady_forces(a.delta, a.x_dot, a.theta_dot, a.kappa, a.epsilon, &g)
+            .unwrap();
         let v = forces_json(&a, &f);
         for k in ["d_perp", "d_p_par", "d_sigma_par"] {
             assert!(v[k].is_f64(), "{k}");

@@ -265,6 +265,14 @@ pub fn summary(setup: &Setup, r: &Run) -> Value {
             "rhs_evals": t.stats.rhs_evals, "jac_evals": t.stats.jac_evals,
         },
     });
+    if t.model == softlub::solve::ModelKind::Full {
+        // the wall law (name under "wall", its parameters beside it)
+        if let Ok(Value::Object(law)) = serde_json::to_value(setup.full.wall) {
+            for (k, x) in law {
+                out["params"][k] = x;
+            }
+        }
+    }
     if let Some(c) = &setup.conversion {
         let fin = c.state_to_si(t.stop.t, f);
         let names = softlub::units::SI_COLUMNS;
@@ -309,6 +317,11 @@ pub fn human(setup: &Setup, r: &Run) -> String {
         p.kappa(),
         p.epsilon()
     );
+    if t.model == softlub::solve::ModelKind::Full
+        && setup.full.wall != softlub::full::WallLaw::Winkler
+    {
+        s.push_str(&format!("  wall: {:?}\n", setup.full.wall));
+    }
     let why = match t.stop.reason {
         StopReason::EndTime => "end time reached".to_string(),
         StopReason::Singularity {

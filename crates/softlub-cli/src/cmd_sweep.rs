@@ -317,10 +317,17 @@ fn canonical(s: &Sweep, c: &ClassifyOptions) -> Value {
             "arrival_tol": o.arrival_tol, "singular_rtol": o.singular_rtol,
             "max_steps": o.max_steps, "method": format!("{:?}", o.method),
         },
-        "full": (b.model == softlub::solve::ModelKind::Full).then(|| json!({
-            "n_grid": b.full.n_grid, "half_width": b.full.half_width,
-            "initial_pressure": format!("{:?}", b.full.initial_pressure),
-        })),
+        "full": (b.model == softlub::solve::ModelKind::Full).then(|| {
+            let mut f = json!({
+                "n_grid": b.full.n_grid, "half_width": b.full.half_width,
+                "initial_pressure": format!("{:?}", b.full.initial_pressure),
+            });
+            // a non-Winkler wall enters the definition (Winkler keeps the old hash)
+            if b.full.wall != softlub::full::WallLaw::Winkler {
+                f["wall"] = serde_json::to_value(b.full.wall).unwrap_or(Value::Null);
+            }
+            f
+        }),
         "axes": s.grid().iter().map(|g| json!({"name": g.axis.name(), "values": g.values})).collect::<Vec<_>>(),
         "sample": s.sample(),
         "classify": c,

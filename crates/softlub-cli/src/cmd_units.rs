@@ -68,6 +68,9 @@ pub struct PhysicalArgs {
     /// Poroelastic wall: force a limit instead of choosing from tau / tau_p.
     #[arg(long, value_enum)]
     pub poro_regime: Option<PoroRegimeArg>,
+    /// Viscoelastic coating: relaxation time, s (selects the Kelvin–Voigt law).
+    #[arg(long, allow_negative_numbers = true)]
+    pub relaxation_time: Option<f64>,
 }
 
 /// `--poro-regime` values.
@@ -109,6 +112,7 @@ impl PhysicalArgs {
                 PoroRegimeArg::Drained => PoroChoice::Drained,
                 PoroRegimeArg::Undrained => PoroChoice::Undrained,
             }),
+            relaxation_time: self.relaxation_time,
         }
     }
 }
@@ -217,6 +221,38 @@ pub fn table(conv: &Conversion) -> String {
         num(p.alpha()),
         num(p.alpha().to_degrees())
     );
+    if let Some(wl) = conv.wall_laws() {
+        let _ = writeln!(o, "wall laws (docs/wall-laws.md)");
+        let _ = writeln!(
+            o,
+            "  thickness {:>12}   T = h_s / sqrt(2 r delta0); Poisson ratio {}",
+            num(wl.thickness),
+            num(wl.poisson)
+        );
+        let _ = writeln!(
+            o,
+            "  R         {:>12}   compressibility (lambda + 2 mu) T^2 / (3 mu)",
+            num(wl.compressibility)
+        );
+        let _ = writeln!(
+            o,
+            "  kappa     {:>12}   winkler, kelvin-voigt",
+            num(wl.kappa_winkler)
+        );
+        let _ = writeln!(
+            o,
+            "  kappa     {:>12}   incompressible",
+            num(wl.kappa_incompressible)
+        );
+        if let Some(tau) = wl.tau {
+            let _ = writeln!(
+                o,
+                "  tau       {:>12}   kelvin-voigt relaxation time",
+                num(tau)
+            );
+        }
+        let _ = writeln!(o, "  applies   {:>12}   {}", wl.recommended, wl.reason);
+    }
     let _ = writeln!(o, "scales");
     let _ = writeln!(
         o,

@@ -122,6 +122,57 @@ pub struct ParamArgs {
     /// Full model: initial pressure, zero (default) or quasi-static.
     #[arg(long, value_enum)]
     pub initial_pressure: Option<InitialPressureChoice>,
+    #[command(flatten)]
+    pub wall: WallArgs,
+}
+
+/// The wall-law flags of the full model (`docs/wall-laws.md`); the same keys
+/// in a run config.
+#[derive(Debug, Clone, Default, Args)]
+pub struct WallArgs {
+    /// Full model: wall law, winkler (default), incompressible, kelvin-voigt,
+    /// poroelastic (docs/wall-laws.md).
+    #[arg(long)]
+    pub wall: Option<String>,
+    /// Kelvin–Voigt wall: relaxation time tau, paper's time unit (>= 0; default 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub tau: Option<f64>,
+    /// Poroelastic wall: relaxation time tau_p, paper's time unit (>= 0; default 1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub tau_p: Option<f64>,
+    /// Poroelastic wall: fluid volume fraction phi, in (0, 1) (default 0.3).
+    #[arg(long, allow_hyphen_values = true)]
+    pub phi: Option<f64>,
+    /// Poroelastic wall: beta_m = beta (2 mu + lambda), matrix compressibility
+    /// times the P-wave modulus, in (0, 1e6] (default 0.1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub beta_m: Option<f64>,
+}
+
+impl WallArgs {
+    /// The wall law; a parameter of another law is an error.
+    pub fn law(&self) -> Result<softlub::full::WallLaw> {
+        use softlub::full::wall::WallParams;
+        let name = self.wall.as_deref().unwrap_or("winkler");
+        let d = WallParams::default();
+        let p = WallParams {
+            tau: self.tau.unwrap_or(d.tau),
+            tau_p: self.tau_p.unwrap_or(d.tau_p),
+            phi: self.phi.unwrap_or(d.phi),
+            beta_m: self.beta_m.unwrap_or(d.beta_m),
+        };
+        for (key, given, owner) in [
+            ("tau", self.tau.is_some(), "kelvin-voigt"),
+            ("tau_p", self.tau_p.is_some(), "poroelastic"),
+            ("phi", self.phi.is_some(), "poroelastic"),
+            ("beta_m", self.beta_m.is_some(), "poroelastic"),
+        ] {
+            if given && name != owner {
+                bail!("{key} applies to wall = {owner}, not to wall = {name}");
+            }
+        }
+        Ok(softlub::full::WallLaw::from_name(name, &p)?)
+    }
 }
 
 /// The same settings as a TOML config file; unknown keys are an error.
@@ -152,6 +203,16 @@ pub struct Config {
     pub n_grid: Option<usize>,
     pub half_width: Option<f64>,
     pub initial_pressure: Option<InitialPressureChoice>,
+    /// Wall law of the full model (`winkler`, `incompressible`, `kelvin-voigt`, `poroelastic`).
+    pub wall: Option<String>,
+    /// Kelvin–Voigt relaxation time.
+    pub tau: Option<f64>,
+    /// Poroelastic relaxation time.
+    pub tau_p: Option<f64>,
+    /// Poroelastic fluid volume fraction.
+    pub phi: Option<f64>,
+    /// Poroelastic `beta (2 mu + lambda)`.
+    pub beta_m: Option<f64>,
     /// SI inputs (issue 4); replace the dimensionless parameters and initial state.
     pub physical: Option<softlub::units::PhysicalInput>,
 }
@@ -197,6 +258,11 @@ impl Config {
             n_grid: o.n_grid.or(self.n_grid),
             half_width: o.half_width.or(self.half_width),
             initial_pressure: o.initial_pressure.or(self.initial_pressure),
+            wall: o.wall.or(self.wall),
+            tau: o.tau.or(self.tau),
+            tau_p: o.tau_p.or(self.tau_p),
+            phi: o.phi.or(self.phi),
+            beta_m: o.beta_m.or(self.beta_m),
             physical: match (self.physical, o.physical) {
                 (Some(a), Some(b)) => Some(a.overlay(b)),
                 (a, b) => b.or(a),
@@ -231,6 +297,11 @@ impl From<&ParamArgs> for Config {
             n_grid: a.n_grid,
             half_width: a.half_width,
             initial_pressure: a.initial_pressure,
+            wall: a.wall.wall.clone(),
+            tau: a.wall.tau,
+            tau_p: a.wall.tau_p,
+            phi: a.wall.phi,
+            beta_m: a.wall.beta_m,
             physical: None,
         }
     }
@@ -307,7 +378,7 @@ impl Config {
         if preset == Some(Preset::Fig4Rigid) && self.model.is_none() {
             model = ModelChoice::Rigid;
         }
-        let params = match &conversion {
+        let mut params = match &conversion {
             Some(c) => c.params(),
             None => Params::new(
                 alpha,
@@ -346,6 +417,37 @@ impl Config {
             ..d
         };
         opts.validate()?;
+        let wall = WallArgs {
+            wall: self.wall.clone(),
+            tau: self.tau,
+            tau_p: self.tau_p,
+            phi: self.phi,
+            beta_m: self.beta_m,
+        }
+        .law()?;
+        let mut wall = wall;
+        if let Some(wl) = conversion.as_ref().and_then(|c| c.wall_laws()) {
+            // the coating's own compliance for the chosen law, its relaxation time,
+            // and a warning when the law does not apply to it
+            if let Some(msg) = wl.warning(&wall) {
+                eprintln!("warning: {msg}");
+            }
+            if wall == softlub::full::WallLaw::Incompressible {
+                params = params.with_kappa(wl.kappa_incompressible)?;
+            }
+            if let (softlub::full::WallLaw::KelvinVoigt { .. }, Some(tau), None) =
+                (wall, wl.tau, self.tau)
+            {
+                wall = softlub::full::WallLaw::KelvinVoigt { tau };
+            }
+        }
+        if wall != softlub::full::WallLaw::Winkler && model != ModelChoice::Full {
+            bail!(
+                "wall = {} needs model = full (the {} model has the Winkler wall only)",
+                wall.name(),
+                model_name(model)
+            );
+        }
         Ok(Setup {
             preset,
             params,
@@ -364,10 +466,20 @@ impl Config {
                         }
                         _ => softlub::full::InitialPressure::Zero,
                     },
+                    wall,
                     ..d
                 }
             },
         })
+    }
+}
+
+fn model_name(m: ModelChoice) -> &'static str {
+    match m {
+        ModelChoice::Asymptotic => "asymptotic",
+        ModelChoice::Rigid => "rigid",
+        ModelChoice::OrderReduced => "order-reduced",
+        ModelChoice::Full => "full",
     }
 }
 

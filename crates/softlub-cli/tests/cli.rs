@@ -298,3 +298,84 @@ fn compare_runs_three_models_and_draws_them() {
     let png = std::fs::read(dir.path().join("compare-fig4.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
+
+/// `forces --wall LAW` for every law, and `--torque-free` reports the spin
+/// (`theta_dot`) at which the torque vanishes, against the closed form
+/// -(21/256) kappa^2 X_G'^3 / Delta^5 on a Winkler wall at small kappa
+/// (docs/wall-laws.md).
+#[test]
+fn forces_wall_laws_and_torque_free_spin() {
+    for wall in ["winkler", "incompressible", "kelvin-voigt", "poroelastic"] {
+        let v = json(&["forces", "--wall", wall, "--kappa", "0.05", "--json"]);
+        assert_eq!(v["input"]["wall"], wall);
+        let lift = v["d_perp"].as_f64().unwrap();
+        assert!(lift > 0.0 && lift < 1.0, "{wall}: lift {lift}");
+    }
+    let spin = |kappa: &str| {
+        let v = json(&[
+            "forces",
+            "--kappa",
+            kappa,
+            "--torque-free",
+            "--n-grid",
+            "801",
+            "--json",
+        ]);
+        assert!(v["d_sigma_par"].as_f64().unwrap().abs() < 1e-12);
+        v["theta_dot"].as_f64().unwrap()
+    };
+    let (s0, s1) = (spin("0"), spin("0.004"));
+    let exact = -21.0 / 256.0 * 0.004f64.powi(2);
+    assert!(
+        ((s1 - s0) - exact).abs() < 2e-2 * exact.abs(),
+        "{s0} {s1} {exact}"
+    );
+    let (code, _, err) = softlub(&["forces", "--tau", "1"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("tau applies to wall = kelvin-voigt"), "{err}");
+    let (code, _, err) = softlub(&["run", "--wall", "incompressible"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("needs model = full"), "{err}");
+}
+
+/// `run --model full --wall LAW` integrates on that wall and says so.
+#[test]
+fn run_full_model_on_a_kelvin_voigt_wall() {
+    let v = json(&[
+        "run",
+        "--preset",
+        "fig2",
+        "--model",
+        "full",
+        "--wall",
+        "kelvin-voigt",
+        "--tau",
+        "0.05",
+        "--n-grid",
+        "101",
+        "--t-end",
+        "2",
+        "--samples",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(v["stop"]["reason"], "end_time");
+    let w = json(&[
+        "run",
+        "--preset",
+        "fig2",
+        "--model",
+        "full",
+        "--n-grid",
+        "101",
+        "--t-end",
+        "2",
+        "--samples",
+        "3",
+        "--json",
+    ]);
+    let (a, b) = (&v["final"]["delta"], &w["final"]["delta"]);
+    let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+    // a small relaxation time changes the trajectory a little, not wholesale
+    assert!(a != b && (a - b).abs() < 0.1 * b.abs(), "{a} {b}");
+}

@@ -46,6 +46,7 @@ mod rosenbrock;
 mod solver;
 mod steady;
 mod thin_film;
+mod torque_free;
 mod two_field;
 pub mod wall;
 
@@ -55,6 +56,7 @@ pub use solver::{run, write_snapshots_csv, Breakdown, FullRun, Snapshot};
 pub use steady::{
     steady_forces, steady_forces_on, terminal_sliding, SteadyForces, TerminalSliding,
 };
+pub use torque_free::{torque_free, torque_free_small_compliance, TorqueFree};
 pub use wall::WallLaw;
 
 use crate::error::{check, Result};

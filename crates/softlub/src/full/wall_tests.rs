@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 
 use super::steady::steady_forces_on;
 use super::thin_film::{Film, Jac, JacWork, K};
+use super::torque_free::{torque_free, torque_free_small_compliance};
 use super::wall::WallLaw;
 use super::*;
 use crate::params::{InitialState, Params, State};
@@ -26,7 +27,7 @@ const LAWS: [WallLaw; 4] = [
     WallLaw::Poroelastic {
         tau_p: 0.7,
         phi: 0.3,
-        beta: 0.1,
+        beta_m: 0.1,
     },
 ];
 
@@ -166,13 +167,13 @@ fn kelvin_voigt_tends_to_winkler_as_tau_vanishes() {
 
 /// The poroelastic law's two ends are the two mappings of kappa of
 /// section V: tau_p -> 0 is the drained wall ((1 - phi) kappa), tau_p -> inf
-/// the undrained one (beta kappa / phi), each a Winkler wall.
+/// the undrained one (beta_m kappa / phi), each a Winkler wall.
 #[test]
 fn poroelastic_ends_are_the_drained_and_undrained_walls() {
-    let (phi, beta, kappa) = (0.3, 0.2, 0.2);
+    let (phi, beta_m, kappa) = (0.3, 0.2, 0.2);
     let drained = run_law(WallLaw::Winkler, (1.0 - phi) * kappa, 2.0, 101);
-    let undrained = run_law(WallLaw::Winkler, beta * kappa / phi, 2.0, 101);
-    let po = |tau_p| run_law(WallLaw::Poroelastic { tau_p, phi, beta }, kappa, 2.0, 101);
+    let undrained = run_law(WallLaw::Winkler, beta_m * kappa / phi, 2.0, 101);
+    let po = |tau_p| run_law(WallLaw::Poroelastic { tau_p, phi, beta_m }, kappa, 2.0, 101);
     let e0 = max_state_diff(&drained, &po(0.0));
     assert!(e0 < 1e-7, "tau_p = 0 vs drained: {e0}");
     // large tau_p: relaxation of order T / tau_p
@@ -246,4 +247,47 @@ fn kelvin_voigt_small_compliance_drags() {
     }
     assert!(r2[0].abs() < 0.05, "lift {r2:?}");
     assert!(rel(0.1)[0].abs() < 0.15, "lift at a = 0.1");
+}
+
+/// Torque-free spin on a Winkler wall at small kappa: the closed form
+/// -(21/256) kappa^2 X_G'^3 / Delta^5 (the cube of the speed), relative error
+/// O(kappa^2) (the spin is odd in the speed), at two gaps and speeds. The
+/// rigid wall's discrete torque-free spin (zero in the continuum, O(N^-2) on
+/// the grid: 2e-6 at N = 401) is subtracted.
+#[test]
+fn winkler_torque_free_spin_small_kappa() {
+    let g = grid(801, 40.0);
+    for (delta, u) in [(1.0, 1.0), (1.5, 2.0)] {
+        let spin = |kappa: f64| {
+            let t = torque_free(&WallLaw::Winkler, delta, u, kappa, 0.1, &g).unwrap();
+            assert!(t.forces.full.d_sigma_par.abs() < 1e-13, "{t:?}");
+            t.theta_dot
+        };
+        let s0 = spin(0.0);
+        let rel = |kappa: f64| {
+            let exact = torque_free_small_compliance(&WallLaw::Winkler, delta, u, kappa).unwrap();
+            (spin(kappa) - s0 - exact) / exact
+        };
+        let (e1, e2) = (rel(2e-3), rel(4e-3));
+        assert!(
+            e1.abs() < 5e-3 && e2.abs() < 2e-2,
+            "Delta {delta}: {e1} {e2}"
+        );
+    }
+}
+
+/// Torque-free spin on a Kelvin–Voigt wall at small kappa and tau:
+/// -(5/16) kappa tau X_G'^3 / Delta^3 (first order in kappa).
+#[test]
+fn kelvin_voigt_torque_free_spin() {
+    let g = grid(801, 40.0);
+    let (kappa, tau) = (1e-3, 0.02);
+    let wall = WallLaw::KelvinVoigt { tau };
+    let t = torque_free(&wall, 1.0, 1.0, kappa, 0.1, &g).unwrap();
+    let w = torque_free(&WallLaw::Winkler, 1.0, 1.0, kappa, 0.1, &g).unwrap();
+    let exact = torque_free_small_compliance(&wall, 1.0, 1.0, kappa).unwrap();
+    // the Winkler O(kappa^2) part (and the grid's rigid offset) is removed;
+    // what is left is the O(a^2) relative correction, a = tau X_G'
+    let rel = (t.theta_dot - w.theta_dot - exact) / exact;
+    assert!(rel.abs() < 1e-2, "{rel}");
 }

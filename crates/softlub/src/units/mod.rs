@@ -37,6 +37,7 @@ mod physical;
 mod poroelastic;
 mod scales;
 mod validity;
+mod wall_law;
 
 pub use physical::{
     Elasticity, Physical, PhysicalInput, PoroChoice, Poroelastic, NEARLY_INCOMPRESSIBLE_POISSON,
@@ -45,6 +46,7 @@ pub use physical::{
 pub use poroelastic::{Limit, Regime, WallReport, AMBIGUITY_FACTOR};
 pub use scales::{Scales, SiState, DIMENSIONLESS_COLUMNS, SI_COLUMNS};
 pub use validity::{Check, Status, SMALL};
+pub use wall_law::{WallLaws, COMPRESSIBLE_R, THIN_LAYER};
 
 use crate::error::{Error, Result};
 use crate::params::{InitialState, Params, State};
@@ -62,6 +64,7 @@ pub struct Conversion {
     initial: InitialState,
     scales: Scales,
     wall: WallReport,
+    wall_laws: Option<WallLaws>,
     checks: Vec<Check>,
     warnings: Vec<String>,
 }
@@ -138,6 +141,8 @@ pub struct Summary {
     pub checks: Vec<Check>,
     /// Failed checks and regime warnings, one line each.
     pub warnings: Vec<String>,
+    /// The wall laws' numbers and the law that applies (`null` for a rigid wall).
+    pub wall_laws: Option<WallLaws>,
 }
 
 fn finite_positive(name: &'static str, v: f64) -> Result<f64> {
@@ -241,7 +246,20 @@ impl Conversion {
         if p.h_s > 0.0 && kappa_el == 0.0 {
             warnings.push("kappa underflows to 0: the wall behaves as rigid".into());
         }
+        let wall_laws = match p.elasticity {
+            Some(el) if p.h_s > 0.0 => Some(WallLaws::new(
+                &el,
+                p.h_s,
+                p.r,
+                p.delta0,
+                kappa_el,
+                scales.t_scale,
+                p.relaxation_time,
+            )),
+            _ => None,
+        };
         Ok(Self {
+            wall_laws,
             physical: p,
             params,
             initial,
@@ -272,6 +290,11 @@ impl Conversion {
     /// The wall regime and its compliance.
     pub fn wall(&self) -> &WallReport {
         &self.wall
+    }
+    /// The wall laws' dimensionless numbers and the law that applies (`None`
+    /// for a rigid wall).
+    pub fn wall_laws(&self) -> Option<&WallLaws> {
+        self.wall_laws.as_ref()
     }
     /// Shorthand for `self.wall().regime`.
     pub fn regime(&self) -> Regime {
@@ -361,6 +384,7 @@ impl Conversion {
             initial: self.initial.state(),
             checks: self.checks.clone(),
             warnings: self.warnings.clone(),
+            wall_laws: self.wall_laws.clone(),
         }
     }
 }

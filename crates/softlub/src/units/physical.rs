@@ -101,6 +101,8 @@ pub struct PhysicalInput {
     pub permeability: Option<f64>,
     /// Poroelastic wall: which limit to use; default `auto` (from `tau / tau_p`).
     pub poro_regime: Option<PoroChoice>,
+    /// Viscoelastic coating: relaxation time of the Kelvin–Voigt law, s (`> 0`).
+    pub relaxation_time: Option<f64>,
 }
 
 /// The wall's elastic constants, resolved to Lamé form.
@@ -209,6 +211,8 @@ pub struct Physical {
     pub theta_dot0: f64,
     /// Poroelastic wall, if given.
     pub poro: Option<Poroelastic>,
+    /// Relaxation time of a viscoelastic coating, s, if given.
+    pub relaxation_time: Option<f64>,
 }
 
 impl Physical {
@@ -274,6 +278,7 @@ impl PhysicalInput {
             beta: o.beta.or(self.beta),
             permeability: o.permeability.or(self.permeability),
             poro_regime: o.poro_regime.or(self.poro_regime),
+            relaxation_time: o.relaxation_time.or(self.relaxation_time),
         }
     }
 
@@ -395,6 +400,10 @@ impl PhysicalInput {
             x_dot0,
             theta_dot0,
             poro,
+            relaxation_time: match self.relaxation_time {
+                Some(t) => Some(check("relaxation_time", t, "(0, inf) s", |t| t > 0.0)?),
+                None => None,
+            },
         })
     }
 

@@ -13,9 +13,9 @@
 //! - [`WallLaw::KelvinVoigt`]: `d + tau d_T = kappa P`, `d_T` at a fixed
 //!   material point of the wall.
 //! - [`WallLaw::Poroelastic`]: one relaxation time `tau_p` between the
-//!   undrained (`kappa beta / phi`) and drained (`(1 - phi) kappa`)
+//!   undrained (`kappa beta_m / phi`) and drained (`(1 - phi) kappa`)
 //!   compliances of section V (role of poroelasticity):
-//!   `d + tau_p d_T = (1 - phi) kappa P + tau_p (beta kappa / phi) P_T`.
+//!   `d + tau_p d_T = (1 - phi) kappa P + tau_p (beta_m kappa / phi) P_T`.
 //!
 //! How a law enters the discretisation: the Winkler law keeps the pressure
 //! as the only field (the model of [`crate::full`]); every other local law
@@ -25,6 +25,7 @@
 //! with a [`LocalLaw`] implementation and one variant here.
 
 mod incompressible;
+pub mod layer;
 mod small_compliance;
 mod standard_solid;
 
@@ -52,15 +53,15 @@ pub enum WallLaw {
     },
     /// Standard-linear-solid relaxation between the drained and undrained
     /// limits of section V: `d + tau_p d_T = kappa_d P + tau_p kappa_u P_T`
-    /// with `kappa_d = (1 - phi) kappa`, `kappa_u = beta kappa / phi`.
+    /// with `kappa_d = (1 - phi) kappa`, `kappa_u = beta_m kappa / phi`.
     Poroelastic {
         /// Poroelastic relaxation time `tau_p` in the paper's time unit (>= 0).
         tau_p: f64,
         /// Fluid volume fraction `phi` of the porous wall, in (0, 1).
         phi: f64,
-        /// `beta (2 mu + lambda)`: compressibility of the solid matrix times the
+        /// `beta_m = beta (2 mu + lambda)`: compressibility of the solid matrix times the
         /// drained P-wave modulus, in (0, inf) (small for a soft matrix).
-        beta: f64,
+        beta_m: f64,
     },
 }
 
@@ -76,8 +77,8 @@ pub struct WallParams {
     pub tau_p: f64,
     /// Poroelastic fluid fraction `phi`. Default 0.3.
     pub phi: f64,
-    /// Poroelastic `beta (2 mu + lambda)`. Default 0.1.
-    pub beta: f64,
+    /// Poroelastic `beta_m = beta (2 mu + lambda)`. Default 0.1.
+    pub beta_m: f64,
 }
 
 impl Default for WallParams {
@@ -86,7 +87,7 @@ impl Default for WallParams {
             tau: 0.0,
             tau_p: 1.0,
             phi: 0.3,
-            beta: 0.1,
+            beta_m: 0.1,
         }
     }
 }
@@ -104,7 +105,7 @@ impl WallLaw {
             "poroelastic" => WallLaw::Poroelastic {
                 tau_p: p.tau_p,
                 phi: p.phi,
-                beta: p.beta,
+                beta_m: p.beta_m,
             },
             other => {
                 return Err(Error::Inconsistent(format!(
@@ -130,17 +131,17 @@ impl WallLaw {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming `tau`, `tau_p` (outside `[0, 1e12]`),
-    /// `phi` (outside `(0, 1)`) or `beta` (outside `(0, 1e6]`).
+    /// `phi` (outside `(0, 1)`) or `beta_m` (outside `(0, 1e6]`).
     pub fn validate(&self) -> Result<()> {
         match *self {
             WallLaw::Winkler | WallLaw::Incompressible => Ok(()),
             WallLaw::KelvinVoigt { tau } => {
                 check("tau", tau, "[0, 1e12]", |t| (0.0..=1e12).contains(&t)).map(|_| ())
             }
-            WallLaw::Poroelastic { tau_p, phi, beta } => {
+            WallLaw::Poroelastic { tau_p, phi, beta_m } => {
                 check("tau_p", tau_p, "[0, 1e12]", |t| (0.0..=1e12).contains(&t))?;
                 check("phi", phi, "(0, 1)", |v| v > 0.0 && v < 1.0)?;
-                check("beta", beta, "(0, 1e6]", |v| v > 0.0 && v <= 1e6)?;
+                check("beta_m", beta_m, "(0, 1e6]", |v| v > 0.0 && v <= 1e6)?;
                 Ok(())
             }
         }
@@ -164,8 +165,8 @@ impl WallLaw {
             WallLaw::KelvinVoigt { tau } => {
                 Some(Local::Solid(StandardSolid::kelvin_voigt(kappa, tau)))
             }
-            WallLaw::Poroelastic { tau_p, phi, beta } => Some(Local::Solid(
-                StandardSolid::poroelastic(kappa, tau_p, phi, beta),
+            WallLaw::Poroelastic { tau_p, phi, beta_m } => Some(Local::Solid(
+                StandardSolid::poroelastic(kappa, tau_p, phi, beta_m),
             )),
         }
     }
@@ -283,7 +284,7 @@ mod tests {
         let law = WallLaw::Poroelastic {
             tau_p: 2.0,
             phi: 0.25,
-            beta: 0.1,
+            beta_m: 0.1,
         };
         assert!((law.static_compliance(0.4) - 0.75 * 0.4).abs() < 1e-15);
         assert_eq!(WallLaw::Incompressible.static_compliance(0.4), 0.0);

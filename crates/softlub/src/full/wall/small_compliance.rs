@@ -34,8 +34,8 @@ pub fn first_order_drags(
         WallLaw::Winkler => winkler(delta, x_dot, theta_dot, epsilon),
         WallLaw::Incompressible => incompressible(delta, x_dot, theta_dot),
         WallLaw::KelvinVoigt { tau } => kelvin_voigt(delta, x_dot, theta_dot, tau, epsilon),
-        WallLaw::Poroelastic { tau_p, phi, beta } => {
-            let (kd, ku) = (1.0 - phi, beta / phi);
+        WallLaw::Poroelastic { tau_p, phi, beta_m } => {
+            let (kd, ku) = (1.0 - phi, beta_m / phi);
             let a = winkler(delta, x_dot, theta_dot, epsilon);
             let b = kelvin_voigt(delta, x_dot, theta_dot, tau_p, epsilon);
             Forces {

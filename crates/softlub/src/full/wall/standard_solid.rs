@@ -2,7 +2,7 @@
 //! with `d_T` and `P_T` at a fixed material point of the wall (fixed `X`).
 //!
 //! Kelvin–Voigt is `kappa_u = 0`, `kappa_d = kappa`; the poroelastic wall of
-//! section V relaxes from the undrained compliance `kappa_u = beta kappa / phi`
+//! section V relaxes from the undrained compliance `kappa_u = beta_m kappa / phi`
 //! (fast loading, `tau_p -> inf`) to the drained one `kappa_d = (1 - phi) kappa`
 //! (slow loading, `tau_p -> 0`). In the frame of the cylinder,
 //! `f_T|_X = f_T|_s - X_G' f_s`; with `w_i d_T|_s = R_i` (the fluid volume
@@ -35,10 +35,10 @@ impl StandardSolid {
     }
 
     /// Poroelastic relaxation between the limits of section V.
-    pub fn poroelastic(kappa: f64, tau_p: f64, phi: f64, beta: f64) -> Self {
+    pub fn poroelastic(kappa: f64, tau_p: f64, phi: f64, beta_m: f64) -> Self {
         Self {
             kappa_d: (1.0 - phi) * kappa,
-            kappa_u: beta * kappa / phi,
+            kappa_u: beta_m * kappa / phi,
             tau: tau_p,
         }
     }
