@@ -4,10 +4,11 @@
 use crate::cmd_run::{integrate, jnum};
 use crate::panels::{end_mark, fmt, params_line, restrict_lines, series, stop_sentence};
 use crate::plot::{Curve, Figure, Format, Panel, RefLine, Rgb, Stroke};
-use crate::setup::{ModelChoice, ParamArgs, Setup};
+use crate::setup::{ParamArgs, Setup};
 use anyhow::Result;
 use clap::Args;
 use serde_json::{json, Value};
+use softlub::solve::ModelKind;
 use softlub::solve::{Run, Sample};
 use std::path::PathBuf;
 
@@ -20,11 +21,10 @@ pub struct CompareArgs {
     #[arg(long)]
     pub json: bool,
     /// Draw Delta(T), X_G'(T) and Theta'(T) of every model on one figure
-    /// (`.png` or `.svg`). Default: `compare-<preset>.png` (or
-    /// `compare.png` without a preset).
+    /// (`.png` or `.svg`). Without it no file is written.
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// Do not draw the figure.
+    /// Do not draw the figure (the default; kept so that older scripts work).
     #[arg(long, conflicts_with = "plot")]
     pub no_plot: bool,
 }
@@ -90,22 +90,17 @@ pub fn compare_figure(setup: &Setup, runs: &[Run]) -> Figure {
 }
 
 /// The models compared, in order.
-pub const MODELS: [ModelChoice; 3] = [
-    ModelChoice::Asymptotic,
-    ModelChoice::OrderReduced,
-    ModelChoice::Full,
+pub const MODELS: [ModelKind; 3] = [
+    ModelKind::Asymptotic,
+    ModelKind::OrderReduced,
+    ModelKind::Full,
 ];
 
 /// Run every model of [`MODELS`] on `setup`.
 pub fn run_all(setup: &Setup) -> Result<Vec<Run>> {
     MODELS
         .iter()
-        .map(|&m| {
-            integrate(&Setup {
-                model: m,
-                ..setup.clone()
-            })
-        })
+        .map(|&m| integrate(&setup.with_model(m)))
         .collect()
 }
 
@@ -138,15 +133,10 @@ fn describe(r: &Run) -> Value {
 
 /// Entry point of `softlub compare`.
 pub fn run(a: &CompareArgs) -> Result<()> {
+    a.params
+        .refuse("compare", &["model"], "it runs every model")?;
     let setup = a.params.setup()?;
-    let plot = if a.no_plot {
-        None
-    } else {
-        Some(a.plot.clone().unwrap_or_else(|| match setup.preset {
-            Some(p) => PathBuf::from(format!("compare-{}.png", p.name())),
-            None => PathBuf::from("compare.png"),
-        }))
-    };
+    let plot = if a.no_plot { None } else { a.plot.clone() };
     if let Some(p) = &plot {
         Format::from_path(p)?;
     }

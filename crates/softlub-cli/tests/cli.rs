@@ -272,7 +272,14 @@ fn full_model_snapshots_csv_and_plot() {
 fn compare_runs_three_models_and_draws_them() {
     let dir = tempfile::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_softlub"))
-        .args(["compare", "--preset", "fig4", "--json"])
+        .args([
+            "compare",
+            "--preset",
+            "fig4",
+            "--json",
+            "--plot",
+            "compare-fig4.png",
+        ])
         .current_dir(dir.path())
         .output()
         .unwrap();
@@ -335,7 +342,7 @@ fn forces_wall_laws_and_torque_free_spin() {
     assert!(err.contains("tau applies to wall = kelvin-voigt"), "{err}");
     let (code, _, err) = softlub(&["run", "--wall", "incompressible"]);
     assert_ne!(code, 0);
-    assert!(err.contains("needs model = full"), "{err}");
+    assert!(err.contains("model = full"), "{err}");
 }
 
 /// `run --model full --wall LAW` integrates on that wall and says so.

@@ -117,6 +117,44 @@ impl WallLaw {
         Ok(law)
     }
 
+    /// The law from config keys (`name` default `winkler`; parameters of
+    /// another law are an error, missing ones take [`WallParams::default`]).
+    ///
+    /// # Errors
+    /// [`Error::Inconsistent`] for a parameter of another law or an unknown
+    /// name; as [`WallLaw::validate`].
+    pub fn from_keys(
+        name: Option<&str>,
+        tau: Option<f64>,
+        tau_p: Option<f64>,
+        phi: Option<f64>,
+        beta_m: Option<f64>,
+    ) -> Result<Self> {
+        let name = name.unwrap_or("winkler");
+        for (key, given, owner) in [
+            ("tau", tau.is_some(), "kelvin-voigt"),
+            ("tau_p", tau_p.is_some(), "poroelastic"),
+            ("phi", phi.is_some(), "poroelastic"),
+            ("beta_m", beta_m.is_some(), "poroelastic"),
+        ] {
+            if given && name != owner {
+                return Err(Error::Inconsistent(format!(
+                    "{key} applies to wall = {owner}, not to wall = {name}"
+                )));
+            }
+        }
+        let d = WallParams::default();
+        Self::from_name(
+            name,
+            &WallParams {
+                tau: tau.unwrap_or(d.tau),
+                tau_p: tau_p.unwrap_or(d.tau_p),
+                phi: phi.unwrap_or(d.phi),
+                beta_m: beta_m.unwrap_or(d.beta_m),
+            },
+        )
+    }
+
     /// The `--wall` name of the law.
     pub fn name(&self) -> &'static str {
         match self {
