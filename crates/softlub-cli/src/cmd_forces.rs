@@ -12,15 +12,26 @@ use crate::wall_args::WallArgs;
 /// Arguments of `softlub forces`.
 #[derive(Debug, Clone, Args)]
 pub struct ForcesArgs {
-    /// Gap Delta (> 0).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    /// Gap Delta (> 0). Also `--delta0`, the name `run` uses.
+    #[arg(
+        long,
+        visible_alias = "delta0",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
     pub delta: f64,
-    /// Sliding speed X_G'.
-    #[arg(long = "x-dot", default_value_t = 1.0, allow_negative_numbers = true)]
+    /// Sliding speed X_G'. Also `--x-dot0`, the name `run` uses.
+    #[arg(
+        long = "x-dot",
+        visible_alias = "x-dot0",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
     pub x_dot: f64,
-    /// Spin Theta'.
+    /// Spin Theta'. Also `--theta-dot0`, the name `run` uses.
     #[arg(
         long = "theta-dot",
+        visible_alias = "theta-dot0",
         default_value_t = 0.0,
         allow_negative_numbers = true
     )]
@@ -128,8 +139,9 @@ fn plotted_laws(a: &ForcesArgs) -> Vec<WallLaw> {
 }
 
 /// The lift-over-compliance figure of `--plot-lift`.
-fn lift_figure(a: &ForcesArgs) -> Result<crate::plot::Figure> {
-    use crate::plot::{Corner, Curve, Figure, Panel, RefLine, Rgb, Stroke};
+fn lift_figure(a: &ForcesArgs) -> Result<softlub_plot::Figure> {
+    use softlub_plot::chart::{Curve, Panel, RefLine, Rgb};
+    use softlub_plot::Figure;
     let grid = GridOptions {
         n_grid: a.n_grid,
         half_width: a.half_width,
@@ -140,7 +152,6 @@ fn lift_figure(a: &ForcesArgs) -> Result<crate::plot::Figure> {
     }
     let colors = [Rgb::BLUE, Rgb::ORANGE, Rgb::GREEN, Rgb::RED];
     let mut panel = Panel::new("lift over compliance", "compliance kappa", "D_perp / kappa");
-    panel.legend = Corner::UpperRight;
     let mut notes = Vec::new();
     for (law, color) in plotted_laws(a).into_iter().zip(colors) {
         let mut pts = Vec::new();
@@ -181,15 +192,12 @@ fn lift_figure(a: &ForcesArgs) -> Result<crate::plot::Figure> {
             l => l.name().to_string(),
         };
         panel.curves.push(Curve::new(label.clone(), pts, color));
-        panel.lines.push(RefLine::h(
-            format!("{label}: small-kappa limit"),
-            first,
-            color,
-            Stroke::Dashed,
-        ));
+        panel
+            .lines
+            .push(RefLine::h(format!("{label}: small-kappa limit"), first));
     }
     notes.push(
-        "solid: full steady thin-film solutions; dashed: the small-compliance closed forms \
+        "curves: full steady thin-film solutions; dashed lines: the small-compliance closed forms \
          (docs/wall-laws.md); the Kelvin-Voigt and poroelastic limits are the expansions in tau X_G'"
             .to_string(),
     );
@@ -209,7 +217,13 @@ fn lift_figure(a: &ForcesArgs) -> Result<crate::plot::Figure> {
 /// Entry point of `softlub forces`.
 pub fn run(a: &ForcesArgs) -> Result<()> {
     if let Some(path) = &a.plot_lift {
-        crate::plot::save(&lift_figure(a)?, path)?;
+        let format = softlub_plot::render::Format::from_path(path)?;
+        let bytes = softlub_plot::render::render_at(
+            &lift_figure(a)?,
+            format,
+            softlub_plot::render::DEFAULT_DPI,
+        )?;
+        crate::io::write_atomic(path, &bytes)?;
         println!("wrote {}", path.display());
         return Ok(());
     }
@@ -319,5 +333,20 @@ mod tests {
         let cli = Cli::parse_from(["forces", "--delta", "-1"]);
         let e = run(&cli.a).unwrap_err();
         assert!(format!("{e:#}").contains("invalid delta = -1"), "{e:#}");
+    }
+
+    /// `--delta0`, `--x-dot0`, `--theta-dot0` (the names of `run`) set the
+    /// same fields as `--delta`, `--x-dot`, `--theta-dot`.
+    #[test]
+    fn run_names_are_aliases() {
+        let parse = |args: &[&str]| {
+            let a = Cli::parse_from(std::iter::once("forces").chain(args.iter().copied())).a;
+            (a.delta, a.x_dot, a.theta_dot)
+        };
+        let old = parse(&["--delta", "0.8", "--x-dot", "-2", "--theta-dot", "0.5"]);
+        let new = parse(&["--delta0", "0.8", "--x-dot0", "-2", "--theta-dot0", "0.5"]);
+        assert_eq!(old, (0.8, -2.0, 0.5));
+        assert_eq!(new, old);
+        assert!(Cli::try_parse_from(["forces", "--delta", "1", "--delta0", "2"]).is_err());
     }
 }

@@ -140,7 +140,7 @@ pub(crate) fn tails(l: f64, delta: f64, delta_dot: f64, x_dot: f64, theta_dot: f
 pub(crate) fn integrals(grid: &Grid, p: &[f64], kappa: f64, y: &[f64]) -> Option<Integrals> {
     let delta = y[0];
     integrals_with(grid, p, y, |f| {
-        delta + grid.sf[f] * grid.sf[f] + 0.5 * kappa * (p[f] + p[f + 1])
+        delta + grid.sf2[f] + 0.5 * kappa * (p[f] + p[f + 1])
     })
 }
 
@@ -159,15 +159,14 @@ pub(crate) fn integrals_with(
         out.p += grid.w[i] * p[i];
         out.sp += grid.w[i] * grid.s[i] * p[i];
     }
+    let mut ok = true;
     for f in 0..grid.d.len() {
         let (pa, pb) = (p[f], p[f + 1]);
         let hf = face_gap(f);
-        if !(hf > 0.0) {
-            return None;
-        }
+        ok &= hf > 0.0;
         out.uz += 0.5 * (pb - pa) * hf + v * grid.d[f] / hf;
     }
-    Some(out)
+    ok.then_some(out)
 }
 
 /// Gradients of the three grid integrals with respect to the interior nodal

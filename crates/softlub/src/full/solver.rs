@@ -178,6 +178,18 @@ fn initial_fields(film: &Film, ip: InitialPressure, z: &mut [f64]) -> Result<()>
     Ok(())
 }
 
+/// Absolute tolerance of the field unknowns (the nodal pressures): `rtol`
+/// times the largest of them, at least `atol`. The error of a field is judged
+/// against the field's size, not node by node: the far-field pressure decays
+/// like `s^-3`, and an absolute `atol` there made the step control resolve
+/// its (physically instantaneous) relaxation: a fifth of the steps of a
+/// Fig. 5 run for a change of 1e-6 in its result, a quarter of Fig. 2's for
+/// 5e-4 in `Delta(100)` (docs/full-model.md).
+fn field_atol(fields: &[f64], rtol: f64, atol: f64) -> f64 {
+    let pmax = fields.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    atol.max(rtol * pmax)
+}
+
 /// Integrate the full model from `initial` to `opts.t_end` or an event.
 ///
 /// Events: contact (`min_s H <= max(full.contact_gap, opts.contact_floor)`),
@@ -202,7 +214,9 @@ pub fn run(
     let film = Film::with_wall(grid, params, full.wall);
     let n = film.n();
     let m = film.dim();
-    let rtol = full.rtol.unwrap_or(opts.rtol.max(1e-6));
+    let rtol = full
+        .rtol
+        .unwrap_or(opts.rtol.max(super::DEFAULT_RTOL_FLOOR));
     let atol = full.atol.unwrap_or(opts.atol.max(1e-9));
     let floor = full.contact_gap.max(opts.contact_floor);
     let lub = 1.0 / params.epsilon();
@@ -436,12 +450,21 @@ pub fn run(
             need_jac = false;
             f0_ready = false;
         }
+        // two-field laws: the deflection is much smaller than the pressure
+        // (d ~ kappa P), so one field-relative tolerance would not resolve it
+        let atol_field = if film.fields() == 1 {
+            field_atol(&z[..n], rtol, atol)
+        } else {
+            atol
+        };
         let target = targets[ti];
         let hit = t + h >= target * (1.0 - 1e-14) - 1e-300;
         let hs = if hit { target - t } else { h };
         let res = {
             let mut rhs = |zz: &[f64], ff: &mut [f64]| ctx.rhs(zz, ff);
-            rod.step(&mut rhs, &z, &f0, &jac, &mass, hs, rtol, atol, &mut z_new)
+            rod.step(
+                &mut rhs, &z, &f0, &jac, &mass, hs, rtol, atol, atol_field, &mut z_new,
+            )
         };
         let err = res.unwrap_or(f64::INFINITY);
         if err > 1.0 {
@@ -491,7 +514,9 @@ pub fn run(
                     (a + (b - a) * ga / (ga - gb)).clamp(a + 0.01 * (b - a), b - 0.01 * (b - a));
                 let mut rhs = |zz: &[f64], ff: &mut [f64]| ctx.rhs(zz, ff);
                 if rod
-                    .step(&mut rhs, &z, &f0, &jac, &mass, c, rtol, atol, &mut ztry)
+                    .step(
+                        &mut rhs, &z, &f0, &jac, &mass, c, rtol, atol, atol_field, &mut ztry,
+                    )
                     .is_none()
                 {
                     b = c;

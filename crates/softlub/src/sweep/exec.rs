@@ -14,7 +14,7 @@
 //! shard split.
 
 use super::spec::SweepSpec;
-use super::store::{present_chunks, ChunkStatus, Manifest, Store};
+use super::store::{present_chunks, ChunkStatus, Manifest, Store, DEFAULT_CHUNK_SIZE};
 use super::threshold::{threshold, Threshold, ThresholdLine, ThresholdOptions};
 use super::{Axis, Base, ClassifyOptions};
 use crate::error::{Error, Result};
@@ -83,7 +83,7 @@ impl Shard {
 
     /// The chunks of `m` in this slice.
     pub fn chunks(&self, m: &Manifest) -> Vec<u64> {
-        (0..m.chunks).filter(|c| c % self.n == self.k - 1).collect()
+        super::shard::shard_chunks(self.k, self.n, m.chunks).collect()
     }
 }
 
@@ -94,7 +94,8 @@ pub struct SweepOptions {
     pub threads: Option<usize>,
     /// Run only this slice (default: all).
     pub shard: Option<Shard>,
-    /// Rows per chunk (default: the recorded one when resuming, else 4096).
+    /// Rows per chunk (default: the recorded one when resuming, else 4096, or
+    /// [`super::shard::balanced_chunk_size`] for a shard).
     pub chunk_size: Option<u64>,
     /// Discard another sweep found in the folder (never one a live process
     /// holds: that is [`Error::Busy`]).
@@ -154,7 +155,12 @@ pub fn run(
     let pool = thread_pool(o.threads)?;
     let shard = o.shard.unwrap_or(Shard::ALL);
     let store = Store::open(out)?;
-    let mut m = store.prepare(spec, o.chunk_size, o.force)?;
+    // A sharded run defaults to chunks small enough that every shard has work.
+    let default_chunk = match shard.n {
+        1 => DEFAULT_CHUNK_SIZE,
+        n => super::shard::balanced_chunk_size(spec.sweep.len(), n, DEFAULT_CHUNK_SIZE),
+    };
+    let mut m = store.prepare(spec, o.chunk_size, default_chunk, o.force)?;
     let mine = shard.chunks(&m);
     let mut todo = Vec::new();
     for &c in &mine {

@@ -94,8 +94,7 @@ impl Manifest {
 
     /// Rows `[start, end)` of chunk `c`.
     pub fn chunk_rows(&self, c: u64) -> (u64, u64) {
-        let start = c.saturating_mul(self.chunk_size).min(self.rows);
-        (start, start.saturating_add(self.chunk_size).min(self.rows))
+        super::shard::chunk_rows(c, self.chunk_size, self.rows)
     }
 
     /// Whether `other` describes the same sweep split the same way.
@@ -313,7 +312,7 @@ impl Store {
     /// Check the folder against `spec` and make it hold that sweep: same
     /// definition (or, with `force`, discard what is there), the chunk size
     /// settled (`chunk_size`, else the recorded one when resuming, else
-    /// [`DEFAULT_CHUNK_SIZE`]), the manifest written (keeping the checks of
+    /// `default_chunk_size`), the manifest written (keeping the checks of
     /// chunks already done).
     ///
     /// # Errors
@@ -324,6 +323,7 @@ impl Store {
         &self,
         spec: &SweepSpec,
         chunk_size: Option<u64>,
+        default_chunk_size: u64,
         force: bool,
     ) -> Result<Manifest> {
         let dir = &self.dir;
@@ -338,7 +338,7 @@ impl Store {
         let chunk_size = match (&existing, chunk_size) {
             (_, Some(c)) => c,
             (Some(m), None) if same => m.chunk_size,
-            (_, None) => DEFAULT_CHUNK_SIZE,
+            (_, None) => default_chunk_size,
         };
         if chunk_size == 0 {
             return Err(Error::InvalidParameter {
@@ -701,7 +701,9 @@ pub(crate) mod tests {
         let spec = small_spec(5, "");
         let d = tempfile::tempdir().unwrap();
         let store = Store::open(d.path()).unwrap();
-        let mut m = store.prepare(&spec, Some(2), false).unwrap();
+        let mut m = store
+            .prepare(&spec, Some(2), DEFAULT_CHUNK_SIZE, false)
+            .unwrap();
         assert_eq!(m.chunks, 3);
         let rows: Vec<Row> = (0..5)
             .map(|i| Row {
@@ -791,7 +793,9 @@ pub(crate) mod tests {
         let spec = small_spec(4, "");
         let d = tempfile::tempdir().unwrap();
         let store = Store::open(d.path()).unwrap();
-        let mut m = store.prepare(&spec, Some(2), false).unwrap();
+        let mut m = store
+            .prepare(&spec, Some(2), DEFAULT_CHUNK_SIZE, false)
+            .unwrap();
         for c in 0..2 {
             let (a, b) = m.chunk_rows(c);
             let bytes: Vec<u8> = (a..b).flat_map(|i| spec.row(i).to_csv()).collect();

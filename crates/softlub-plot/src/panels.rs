@@ -1,10 +1,12 @@
 //! From softlub runs to plot curves: the standard panels of one run
-//! (`softlub run --plot`) and the helpers the paper's figures share.
+//! (`softlub run --plot`), the model comparison (`softlub compare`), the
+//! full model's pressure snapshots, and the helpers the paper's figures share.
 
-use crate::plot::{Corner, Curve, EndMark, Figure, Panel, RefLine, Rgb, Stroke};
+use crate::chart::{Curve, EndMark, Figure, Model, Panel, RefLine, Rgb};
+use crate::text::number;
 use softlub::closed_form::Predictions;
 use softlub::solve::{Block, Run, Sample, SingularKind, StopReason};
-use softlub::Params;
+use softlub::{Params, Preset};
 
 /// `(T, f(sample))` for every sample of a run (the last sample is the stop).
 pub fn series(run: &Run, f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
@@ -59,26 +61,21 @@ pub fn stop_sentence(run: &Run) -> String {
 }
 
 /// The end marker of a run that did not simply reach its end time, with a
-/// short label ("singularity (normal, crash) T = 0.8185").
+/// short label ("singularity (normal, crash) at T = 0.8185", markup).
 pub fn end_mark(run: &Run) -> Option<EndMark> {
     let st = &run.trajectory.stop;
     let label = match st.reason {
         StopReason::EndTime => return None,
         StopReason::Singularity { block, kind, .. } => format!(
-            "singularity ({}, {}) T = {}",
-            match block {
-                Block::Normal => "normal",
-                Block::Tangential => "tangential",
-            },
-            match kind {
-                SingularKind::Crash => "crash",
-                SingularKind::WhileSliding => "capture while sliding",
-            },
-            fmt(st.t)
+            "singularity ({}) at $T$ = {}",
+            singular_words(block, kind).replace(" block", ""),
+            number(st.t)
         ),
-        StopReason::Contact { .. } => format!("contact T = {}", fmt(st.t)),
-        StopReason::LubricationLost { .. } => format!("lubrication lost T = {}", fmt(st.t)),
-        StopReason::BlowUp { .. } => format!("blow-up T = {}", fmt(st.t)),
+        StopReason::Contact { .. } => format!("contact at $T$ = {}", number(st.t)),
+        StopReason::LubricationLost { .. } => {
+            format!("lubrication lost at $T$ = {}", number(st.t))
+        }
+        StopReason::BlowUp { .. } => format!("blow-up at $T$ = {}", number(st.t)),
     };
     Some(EndMark { label })
 }
@@ -120,7 +117,7 @@ pub fn params_line(p: &Params) -> String {
 }
 
 /// The standard panels of one run: Δ(T), X_G′(T), Θ′(T), and the validity
-/// diagnostics m_z and κ·max|P0|/Δ (physics notes §3).
+/// diagnostics m_z and κ·max|P0|/Δ (see `softlub::pressure`).
 pub fn standard_figure(title: &str, run: &Run) -> Figure {
     let t = &run.trajectory;
     let p = &t.params;
@@ -130,77 +127,75 @@ pub fn standard_figure(title: &str, run: &Run) -> Figure {
     let color = Rgb::BLUE;
     let model = t.model.name();
 
-    let mut gap = Panel::new("(a) gap", "T", "Δ");
+    let style = Model::of(t.model);
+    let mut gap = Panel::new("(a) gap", "$T$", r"$\Delta$");
     gap.curves.push(
         Curve::new(
-            format!("Δ ({model})"),
+            format!(r"$\Delta$ ({model})"),
             series(run, |s| s.state.delta),
             color,
         )
+        .model(style)
         .ending(end.clone()),
     );
     for s in &pred.singular_heights {
-        let (name, c) = match s.block {
-            Block::Normal => ("singular height Δc1 (m_z = 0)", Rgb::RED),
-            Block::Tangential => ("singular height (1 − 3a = 0)", Rgb::PURPLE),
+        let name = match s.block {
+            Block::Normal => r"$\Delta_{c1}$ ($m_z$ = 0)",
+            Block::Tangential => "1 − 3$a$ = 0",
         };
         gap.lines.push(RefLine::h(
-            format!("{name} = {}", fmt(s.height)),
+            format!("{name}: {}", number(s.height)),
             s.height,
-            c,
-            Stroke::Dotted,
         ));
     }
     if let Some(d) = pred.delta_inf {
         gap.lines.push(RefLine::h(
-            format!("Δ∞ (ssh) = {}", fmt(d)),
+            format!(r"$\Delta_\infty$ (ssh) {}", number(d)),
             d,
-            Rgb::ORANGE,
-            Stroke::Dashed,
         ));
     }
     restrict_lines(&mut gap);
 
-    let mut xv = Panel::new("(b) tangential velocity", "T", "X_G′");
-    xv.curves
-        .push(Curve::new("X_G′", series(run, |s| s.state.x_g_dot), color).ending(end.clone()));
+    let mut xv = Panel::new("(b) tangential velocity", "$T$", "$X_G'$");
+    xv.curves.push(
+        Curve::new("$X_G'$", series(run, |s| s.state.x_g_dot), color)
+            .model(style)
+            .ending(end.clone()),
+    );
     if let Some(u) = pred.u_inf {
-        xv.lines.push(RefLine::h(
-            format!("U∞ (ssv) = {}", fmt(u)),
-            u,
-            Rgb::ORANGE,
-            Stroke::Dashed,
-        ));
+        xv.lines
+            .push(RefLine::h(format!(r"$U_\infty$ (ssv) {}", number(u)), u));
     }
     restrict_lines(&mut xv);
 
-    let mut tv = Panel::new("(c) spin", "T", "Θ′");
-    tv.curves
-        .push(Curve::new("Θ′", series(run, |s| s.state.theta_dot), color).ending(end.clone()));
+    let mut tv = Panel::new("(c) spin", "$T$", r"$\Theta'$");
+    tv.curves.push(
+        Curve::new(r"$\Theta'$", series(run, |s| s.state.theta_dot), color)
+            .model(style)
+            .ending(end.clone()),
+    );
 
-    // The model's own diagnostics (none for the rigid wall); the fluid
-    // volume of the full model is conserved and not drawn.
+    // The model's own diagnostics (none for the rigid wall), a colour per
+    // quantity; the fluid volume of the full model is conserved and not drawn.
     let names = run.trajectory.model.diagnostic_names();
-    let mut dg = Panel::new("(d) validity diagnostics", "T", names.join(",  "));
-    let styles = [
-        (Rgb::RED, Stroke::Solid),
-        (Rgb::BLUE, Stroke::Dotted),
-        (Rgb::GREEN, Stroke::Dashed),
-    ];
+    let mut dg = Panel::new("(d) validity diagnostics", "$T$", "diagnostic");
+    let colors = [Rgb::RED, Rgb::PURPLE, Rgb::GREEN];
     for (k, &name) in names.iter().enumerate() {
         if name == "volume_defect" || name == "one_minus_3a" {
             continue;
         }
-        let (color, dash) = styles[k];
         dg.curves.push(
-            Curve::new(name, series(run, move |s| s.diag.values()[k]), color)
-                .dash(dash)
-                .ending(end.clone()),
+            Curve::new(
+                diagnostic_label(name),
+                series(run, move |s| s.diag.values()[k]),
+                colors[k],
+            )
+            .model(style)
+            .series(name)
+            .ending(end.clone()),
         );
     }
-    dg.lines
-        .push(RefLine::h("0", 0.0, Rgb::GREY, Stroke::Dotted));
-    dg.legend = Corner::UpperRight;
+    dg.lines.push(RefLine::h("0", 0.0));
 
     let mut notes = vec![format!("Stop: {}.", stop_sentence(run))];
     for w in &t.warnings {
@@ -227,13 +222,24 @@ pub fn standard_figure(title: &str, run: &Run) -> Figure {
     }
 }
 
+/// Legend text of a diagnostic column.
+fn diagnostic_label(name: &str) -> String {
+    match name {
+        "m_z" => r"$m_z = 1 - 15\kappa\xi/(8\Delta^{7/2})$".into(),
+        "deflection_ratio" => r"$\kappa \max|P_0|/\Delta$ (deflection / gap)".into(),
+        "h_min" => r"$H_{\min}$ (minimum gap)".into(),
+        "deflection_to_gap" => r"$\kappa \max|P|/H_{\min}$ (deflection / gap)".into(),
+        other => other.replace('_', " "),
+    }
+}
+
 /// Keep only reference lines within a factor 2 of the curves' range, so a
 /// far-away closed form does not squash the data.
 pub fn restrict_lines(panel: &mut Panel) {
     let ys: Vec<f64> = panel
         .curves
         .iter()
-        .flat_map(|c| crate::plot::prepare(c, panel.x_range, &[]).drawn)
+        .flat_map(|c| crate::chart::prepare(c, panel.x_range, &[]).drawn)
         .map(|p| p.1)
         .collect();
     if ys.is_empty() {
@@ -243,14 +249,155 @@ pub fn restrict_lines(panel: &mut Panel) {
     let hi = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let span = (hi - lo).max(0.05 * hi.abs().max(lo.abs())).max(1e-9);
     panel.lines.retain(|l| {
-        l.orient == crate::plot::Orient::Vertical || (l.value >= lo - span && l.value <= hi + span)
+        l.orient == crate::chart::Orient::Vertical || (l.value >= lo - span && l.value <= hi + span)
     });
+}
+
+/// One figure with the three models' Delta(T), X_G'(T) and Theta'(T).
+pub fn compare_figure(preset: Option<Preset>, params: &Params, runs: &[Run]) -> Figure {
+    // One colour per model as well as its line style: three models on one
+    // axis stay apart in grey-scale print too.
+    let colors = [Rgb::BLUE, Rgb::ORANGE, Rgb::GREEN, Rgb::PURPLE];
+    let stops: Vec<f64> = runs.iter().map(|r| r.trajectory.stop.t).collect();
+    let longest = stops.iter().copied().fold(0.0, f64::max);
+    let shortest = stops.iter().copied().fold(f64::INFINITY, f64::min);
+    // A run that stops early would be squeezed against the axis of the
+    // longest: a second row zooms onto it.
+    let zoom = (shortest.is_finite() && shortest > 0.0 && shortest < 0.25 * longest)
+        .then_some((0.0, 1.08 * shortest));
+    let mut panels = Vec::new();
+    for (row, range) in [(0, None), (1, zoom)] {
+        if row == 1 && range.is_none() {
+            continue;
+        }
+        let until = |t: &str| match range {
+            Some((_, b)) => format!("{t}, to $T$ = {}", number(b)),
+            None => t.to_string(),
+        };
+        let k = panels.len();
+        let letter = |i: usize| char::from(b'a' + (k + i) as u8);
+        let mut row_panels = vec![
+            Panel::new(
+                format!("({}) {}", letter(0), until("gap")),
+                "$T$",
+                r"$\Delta$",
+            ),
+            Panel::new(
+                format!("({}) {}", letter(1), until("tangential velocity")),
+                "$T$",
+                "$X_G'$",
+            ),
+            Panel::new(
+                format!("({}) {}", letter(2), until("spin")),
+                "$T$",
+                r"$\Theta'$",
+            ),
+        ];
+        for (r, color) in runs.iter().zip(colors) {
+            let name = r.trajectory.model.name().replace('_', "-");
+            let end = end_mark(r);
+            let values: [fn(&Sample) -> f64; 3] = [
+                |s| s.state.delta,
+                |s| s.state.x_g_dot,
+                |s| s.state.theta_dot,
+            ];
+            for (panel, f) in row_panels.iter_mut().zip(values) {
+                panel.curves.push(
+                    Curve::new(name.clone(), series(r, f), color)
+                        .model(Model::of(r.trajectory.model))
+                        .ending(end.clone()),
+                );
+            }
+        }
+        for s in softlub::closed_form::singular_heights(params) {
+            if s.block == softlub::solve::Block::Normal {
+                row_panels[0].lines.push(RefLine::h(
+                    format!(r"$\Delta_{{c1}}$: {}", number(s.height)),
+                    s.height,
+                ));
+            }
+        }
+        for p in &mut row_panels {
+            p.x_range = range;
+            restrict_lines(p);
+        }
+        panels.extend(row_panels);
+    }
+    Figure {
+        title: format!(
+            "softlub compare{}: asymptotic, order-reduced and full thin-film models",
+            preset
+                .map(|p| format!(" --preset {}", p.name()))
+                .unwrap_or_default()
+        ),
+        subtitle: params_line(params),
+        panels,
+        columns: 3,
+        notes: runs
+            .iter()
+            .map(|r| format!("{}: {}", r.trajectory.model.name(), stop_sentence(r)))
+            .collect(),
+        panel_size: (560, 420),
+    }
+}
+
+/// Pressure and gap profiles of full-model snapshots, one curve per time,
+/// on the central part |s| <= 3 of the domain.
+pub fn snapshots_figure(
+    params: &Params,
+    full: &softlub::full::FullOptions,
+    snaps: &[softlub::full::Snapshot],
+) -> Figure {
+    let palette = [
+        Rgb::BLUE,
+        Rgb::ORANGE,
+        Rgb::GREEN,
+        Rgb::RED,
+        Rgb::PURPLE,
+        Rgb::BLACK,
+        Rgb::SKY,
+    ];
+    let mut p = Panel::new("(a) pressure", "$s = X - X_G$", "$P$");
+    let mut h = Panel::new("(b) gap", "$s = X - X_G$", r"$H = \Delta + s^2 + \kappa P$");
+    for (i, sn) in snaps.iter().enumerate() {
+        let color = palette[i % palette.len()];
+        // Past the palette, the same colours again, dashed.
+        let style = if i < palette.len() {
+            Model::Full
+        } else {
+            Model::OrderReduced
+        };
+        let pick = |v: &[f64]| -> Vec<(f64, f64)> {
+            sn.s.iter()
+                .zip(v)
+                .filter(|(s, _)| s.abs() <= 3.0)
+                .map(|(s, y)| (*s, *y))
+                .collect()
+        };
+        let label = format!("$T$ = {}", number(sn.t));
+        p.curves
+            .push(Curve::new(label.clone(), pick(&sn.p), color).model(style));
+        h.curves
+            .push(Curve::new(label, pick(&sn.h), color).model(style));
+    }
+    Figure {
+        title: "Full thin-film model: pressure and gap snapshots".to_string(),
+        subtitle: params_line(params),
+        panels: vec![p, h],
+        columns: 2,
+        notes: vec![format!(
+            "softlub::full, N = {} grid nodes, half-width L = {}; the wall deflection is -κP.",
+            full.n_grid, full.half_width
+        )],
+        panel_size: (640, 440),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plot::{panel_ranges, prepare, ref_values, render, Format};
+    use crate::chart::{panel_ranges, prepare, ref_values};
+    use crate::render::{render, Format};
     use softlub::model::{Asymptotic, Rigid};
     use softlub::solve::{run, SolveOptions};
     use softlub::Preset;
