@@ -7,8 +7,10 @@ use crate::setup::{ParamArgs, Setup};
 use anyhow::Result;
 use clap::Args;
 use serde_json::{json, Value};
+use softlub::analysis::max_difference;
 use softlub::solve::ModelKind;
-use softlub::solve::{Run, Sample};
+use softlub::solve::Run;
+use softlub::Solution;
 use softlub_plot::panels::compare_figure;
 use softlub_plot::render::{check_dpi, render_at, Format};
 use std::path::PathBuf;
@@ -48,21 +50,6 @@ pub fn run_all(setup: &Setup) -> Result<Vec<Run>> {
         .collect()
 }
 
-/// Largest |difference| of Delta and of X_G' between two runs over their
-/// common sample times (both sampled on the same grid, so samples align by index).
-pub fn max_differences(a: &[Sample], b: &[Sample]) -> (f64, f64, f64) {
-    let mut d = (0.0f64, 0.0f64, 0.0f64);
-    for (x, y) in a.iter().zip(b) {
-        if x.t != y.t {
-            break;
-        }
-        d.0 = d.0.max((x.state.delta - y.state.delta).abs());
-        d.1 = d.1.max((x.state.x_g_dot - y.state.x_g_dot).abs());
-        d.2 = x.t;
-    }
-    d
-}
-
 fn describe(r: &Run) -> Value {
     let t = &r.trajectory;
     let f = &t.stop.state;
@@ -91,16 +78,24 @@ pub fn run(a: &CompareArgs) -> Result<()> {
         write_atomic(p, &render_at(&fig, Format::from_path(p)?, a.dpi)?)?;
         eprintln!("wrote {}", p.display());
     }
-    let full = runs.last().expect("three models");
+    // The runs' columns, as the library's Solution holds them.
+    let sols: Vec<Solution> = runs
+        .iter()
+        .map(|r| Solution::new(r.clone(), Vec::new()))
+        .collect();
+    fn cols(s: &Solution) -> [&[f64]; 3] {
+        [&s.t, &s.delta, &s.x_g_dot]
+    }
+    let full = cols(sols.last().expect("three models"));
     let mut diffs = Vec::new();
-    for r in &runs[..runs.len() - 1] {
-        let (dd, dx, until) = max_differences(&r.trajectory.samples, &full.trajectory.samples);
+    for (r, s) in runs.iter().zip(&sols[..sols.len() - 1]) {
+        let d = max_difference(cols(s), full);
         diffs.push(json!({
             "model": r.trajectory.model.name(),
             "versus": "full",
-            "until_t": jnum(until),
-            "max_abs_delta_difference": jnum(dd),
-            "max_abs_x_g_dot_difference": jnum(dx),
+            "until_t": jnum(d.until_t),
+            "max_abs_delta_difference": jnum(d.max_abs_delta_difference),
+            "max_abs_x_g_dot_difference": jnum(d.max_abs_x_g_dot_difference),
         }));
     }
     if a.json {

@@ -431,6 +431,7 @@ pub fn run(
     let gmin = |z: &[f64], pbuf: &mut Vec<f64>| -> f64 { film.gap_and_deflection(z, pbuf).0 };
 
     while ti < targets.len() {
+        crate::solve::cancel::check()?;
         if need_jac {
             let f_ok = f0_ready || ctx.rhs(&z, &mut f0);
             if !f_ok || !film.jacobian(&z, &mut jac, &mut jw) {

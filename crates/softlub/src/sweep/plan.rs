@@ -147,7 +147,8 @@ impl Sweep {
         }
         if columns.contains(&Axis::Alpha) && columns.contains(&Axis::AlphaDeg) {
             return Err(Error::Inconsistent(
-                "sweep over either alpha (radians) or alpha_deg (degrees), not both".into(),
+                "sweep axes alpha (radians) and alpha_deg (degrees): sweep over one, not both"
+                    .into(),
             ));
         }
         let mut len: u64 = 1;
@@ -265,19 +266,15 @@ pub(crate) mod tests {
 
     pub(crate) fn fig5_base() -> Base {
         let c = Preset::Fig5Fast.case();
-        Base {
-            model: ModelKind::Asymptotic,
-            params: c.params,
-            initial: c.initial,
-            opts: SolveOptions {
+        Base::new(
+            ModelKind::Asymptotic,
+            c.params,
+            c.initial,
+            SolveOptions {
                 t_end: c.t_end,
                 ..Default::default()
             },
-            full: Default::default(),
-            preset: None,
-            physical: None,
-            conversion: None,
-        }
+        )
     }
 
     #[test]
