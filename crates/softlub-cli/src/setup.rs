@@ -107,15 +107,19 @@ pub struct ParamArgs {
     /// Integrator: auto (default), dop853, radau5.
     #[arg(long, value_parser = choice::<Method>(&["auto", "dop853", "radau5"]))]
     pub method: Option<Method>,
-    /// Full model: grid nodes (default 401).
+    /// Full model: grid nodes (default 201).
     #[arg(long, allow_negative_numbers = true, value_parser = count_arg("n_grid", "[11, 1e6]"))]
     pub n_grid: Option<usize>,
-    /// Full model: domain half-width L in s = X - X_G (default 40).
+    /// Full model: domain half-width L in s = X - X_G (default 20).
     #[arg(long, allow_negative_numbers = true)]
     pub half_width: Option<f64>,
     /// Full model: initial pressure, zero (default) or quasi-static.
     #[arg(long, value_parser = choice::<InitialPressure>(&["zero", "quasi-static"]))]
     pub initial_pressure: Option<InitialPressure>,
+    /// Full model: relative tolerance, in [1e-13, 1e-2] (default: --rtol, at
+    /// least 1e-4; docs/full-model.md).
+    #[arg(long, allow_negative_numbers = true)]
+    pub full_rtol: Option<f64>,
     #[command(flatten)]
     pub wall: crate::wall_args::WallArgs,
 }
@@ -154,6 +158,7 @@ pub fn flags_config(a: &ParamArgs) -> RunConfig {
             n_grid: a.n_grid,
             half_width: a.half_width,
             initial_pressure: a.initial_pressure,
+            full_rtol: a.full_rtol,
             wall: a.wall.wall.clone(),
             tau: a.wall.tau,
             tau_p: a.wall.tau_p,
@@ -190,6 +195,7 @@ pub fn given(c: &RunConfig) -> Vec<&'static str> {
         ("n_grid", c.n_grid.is_some()),
         ("half_width", c.half_width.is_some()),
         ("initial_pressure", c.initial_pressure.is_some()),
+        ("full_rtol", c.full_rtol.is_some()),
         ("wall", c.wall.is_some()),
         ("tau", c.tau.is_some()),
         ("tau_p", c.tau_p.is_some()),
@@ -221,6 +227,7 @@ fn check_effective(flags: &RunConfig, model: ModelKind) -> Result<()> {
             "n_grid",
             "half_width",
             "initial_pressure",
+            "full_rtol",
             "wall",
             "tau",
             "tau_p",

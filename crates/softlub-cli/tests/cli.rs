@@ -332,41 +332,73 @@ fn forces_wall_laws_and_torque_free_spin() {
 /// `run --model full --wall LAW` integrates on that wall and says so.
 #[test]
 fn run_full_model_on_a_kelvin_voigt_wall() {
-    let v = json(&[
-        "run",
-        "--preset",
-        "fig2",
-        "--model",
-        "full",
-        "--wall",
-        "kelvin-voigt",
-        "--tau",
-        "0.05",
-        "--n-grid",
-        "101",
-        "--t-end",
-        "2",
-        "--samples",
-        "3",
-        "--json",
-    ]);
-    assert_eq!(v["stop"]["reason"], "end_time");
-    let w = json(&[
-        "run",
-        "--preset",
-        "fig2",
-        "--model",
-        "full",
-        "--n-grid",
-        "101",
-        "--t-end",
-        "2",
-        "--samples",
-        "3",
-        "--json",
-    ]);
-    let (a, b) = (&v["final"]["delta"], &w["final"]["delta"]);
-    let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
-    // a small relaxation time changes the trajectory a little, not wholesale
-    assert!(a != b && (a - b).abs() < 0.1 * b.abs(), "{a} {b}");
+    // Fig. 2 on a Kelvin-Voigt wall: tau -> 0 is the Winkler wall, and the
+    // change is first order in tau (Delta(2) differs by tau * dDelta/dtau:
+    // doubling tau doubles the difference, to O(tau^2)). At tau = 0.05 the
+    // lag is no longer small (Delta(2) = -0.246 against -0.131).
+    let delta_at_2 = |wall: &[&str]| {
+        let mut args = vec![
+            "run",
+            "--preset",
+            "fig2",
+            "--model",
+            "full",
+            "--n-grid",
+            "101",
+            "--t-end",
+            "2",
+            "--samples",
+            "3",
+            "--full-rtol",
+            "1e-7",
+            "--json",
+        ];
+        args.extend_from_slice(wall);
+        let v = json(&args);
+        assert_eq!(v["stop"]["reason"], "end_time", "{wall:?}");
+        v["final"]["delta"].as_f64().unwrap()
+    };
+    let winkler = delta_at_2(&[]);
+    let kv = |tau: &str| delta_at_2(&["--wall", "kelvin-voigt", "--tau", tau]);
+    let (d1, d2) = (kv("1e-4") - winkler, kv("2e-4") - winkler);
+    assert!(d1.abs() > 1e-6, "tau = 1e-4 changes Delta(2): {d1}");
+    assert!(
+        (d2 / d1 - 2.0).abs() < 0.05,
+        "first order in tau: {d1} {d2}"
+    );
+    assert!(
+        (kv("0") - winkler).abs() < 1e-5 * winkler.abs(),
+        "tau = 0 is winkler"
+    );
+}
+
+/// `--full-rtol` reaches the full model's integrator (a tighter tolerance
+/// takes more steps), and `run --help` states the full model's real
+/// defaults.
+#[test]
+fn full_rtol_is_the_full_models_tolerance() {
+    let steps = |extra: &[&str]| {
+        let mut args = vec![
+            "run",
+            "--preset",
+            "fig2",
+            "--model",
+            "full",
+            "--n-grid",
+            "101",
+            "--t-end",
+            "2",
+            "--samples",
+            "3",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        json(&args)["stats"]["steps"].as_u64().unwrap()
+    };
+    assert!(steps(&["--full-rtol", "1e-8"]) > 2 * steps(&[]));
+    let (_, text, _) = softlub(&["run", "--help"]);
+    let n = format!("grid nodes (default {})", softlub::full::DEFAULT_N_GRID);
+    assert!(text.contains(&n), "{n}");
+    let l = format!("X - X_G (default {})", softlub::full::DEFAULT_HALF_WIDTH);
+    assert!(text.contains(&l), "{l}");
 }

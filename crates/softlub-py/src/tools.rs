@@ -69,8 +69,8 @@ pub fn grid_count(py: Python<'_>, field: &'static str, n: i64) -> PyResult<usize
 /// ``d_perp`` (normal pressure drag, Eq. (dragp)), ``d_p_par`` (tangential
 /// pressure drag, Eq. (dragp)), ``d_sigma_par`` (shear drag, Eq. (drags)),
 /// the same under ``asymptotic``, the ``deflection_ratio`` ``kappa max|P| /
-/// Delta`` and the ``input``. ``n_grid`` (default 401) and ``half_width``
-/// (default 40) set the grid in ``s = X - X_G``.
+/// Delta`` and the ``input``. ``n_grid`` (default 201) and ``half_width``
+/// (default 20) set the grid in ``s = X - X_G``.
 #[pyfunction]
 #[pyo3(signature = (delta=1.0, x_dot=1.0, theta_dot=0.0, kappa=0.1, epsilon=0.1, n_grid=None, half_width=None))]
 #[allow(clippy::too_many_arguments)]

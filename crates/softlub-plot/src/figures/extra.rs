@@ -35,7 +35,7 @@ fn times2(until: f64, fine: f64, t_end: f64, coarse: f64) -> Vec<f64> {
 
 /// The full thin-film model (`softlub::full`) on every
 /// preset the figures use, started from the quasi-static pressure (the start
-/// Eq. (tdirect) implicitly assumes), N = 401 grid nodes, half-width 40.
+/// Eq. (tdirect) implicitly assumes), on the default grid and tolerance.
 ///
 /// # Errors
 /// None in practice: a failing preset is left out and noted.
@@ -58,8 +58,8 @@ pub fn full_model_extra() -> Result<ExtraModel> {
     };
     let mut runs = Vec::new();
     let mut notes = vec![format!(
-        "full thin-film model: softlub::full, N = {} grid nodes, half-width L = {}, initial pressure quasi-static (tiltpres), Rodas4 at rtol 1e-6",
-        fo.n_grid, fo.half_width
+        "full thin-film model: softlub::full, N = {} grid nodes, half-width L = {}, initial pressure quasi-static (tiltpres), Rodas4 at rtol {}",
+        fo.n_grid, fo.half_width, softlub::full::DEFAULT_RTOL_FLOOR
     )];
     for (p, t_end, until, fine, coarse) in plan {
         let mut pb = softlub::Problem::from_preset(p).with_model(ModelKind::Full);

@@ -56,8 +56,8 @@ class Problem:
         method: ``auto`` (DOP853, switching to RADAU5 when stiff), ``dop853``,
             ``radau5``.
         n_grid, half_width, initial_pressure: full model only: grid nodes
-            (default 401), domain half-width ``L`` in ``s = X - X_G``
-            (default 40), initial pressure ``zero`` or ``quasi-static``.
+            (default 201), domain half-width ``L`` in ``s = X - X_G``
+            (default 20), initial pressure ``zero`` or ``quasi-static``.
         physical: a dict of SI inputs (the ``[physical]`` table, as
             :func:`units` takes them) replacing the dimensionless
             parameters and initial velocities.

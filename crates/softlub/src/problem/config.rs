@@ -88,15 +88,20 @@ pub struct RunConfig {
     /// Integrator of the ODE models: `auto` (default), `dop853`, `radau5`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub method: Option<Method>,
-    /// Full model: grid nodes; default 401.
+    /// Full model: grid nodes; default [`crate::full::DEFAULT_N_GRID`] (201).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub n_grid: Option<usize>,
-    /// Full model: domain half-width `L` in `s = X - X_G`; default 40.
+    /// Full model: domain half-width `L` in `s = X - X_G`; default
+    /// [`crate::full::DEFAULT_HALF_WIDTH`] (20).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub half_width: Option<f64>,
     /// Full model: initial pressure, `zero` (default) or `quasi-static`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_pressure: Option<InitialPressure>,
+    /// Full model: relative tolerance of its integrator, `[1e-13, 1e-2]`;
+    /// default `max(rtol, 1e-4)` ([`crate::full::DEFAULT_RTOL_FLOOR`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub full_rtol: Option<f64>,
     /// Full model: wall law, `winkler` (default), `incompressible`,
     /// `kelvin-voigt`, `poroelastic` (see `docs/wall-laws.md`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -176,6 +181,7 @@ impl RunConfig {
             n_grid: o.n_grid.or(self.n_grid),
             half_width: o.half_width.or(self.half_width),
             initial_pressure: o.initial_pressure.or(self.initial_pressure),
+            full_rtol: o.full_rtol.or(self.full_rtol),
             wall: o.wall.or(self.wall),
             tau: o.tau.or(self.tau),
             tau_p: o.tau_p.or(self.tau_p),
@@ -324,6 +330,7 @@ impl RunConfig {
             n_grid: self.n_grid.unwrap_or(fd.n_grid),
             half_width: self.half_width.unwrap_or(fd.half_width),
             initial_pressure: self.initial_pressure.unwrap_or_default(),
+            rtol: self.full_rtol.or(fd.rtol),
             wall,
             ..fd
         };
@@ -390,6 +397,7 @@ impl Problem {
             n_grid: Some(self.full.n_grid),
             half_width: Some(self.full.half_width),
             initial_pressure: Some(self.full.initial_pressure),
+            full_rtol: self.full.rtol,
             wall: (self.full.wall != WallLaw::Winkler).then(|| self.full.wall.name().to_string()),
             tau: match self.full.wall {
                 WallLaw::KelvinVoigt { tau } => Some(tau),
