@@ -140,78 +140,27 @@ fn plotted_laws(a: &ForcesArgs) -> Vec<WallLaw> {
 
 /// The lift-over-compliance figure of `--plot-lift`.
 fn lift_figure(a: &ForcesArgs) -> Result<softlub_plot::Figure> {
-    use softlub_plot::chart::{Curve, Panel, RefLine, Rgb};
-    use softlub_plot::Figure;
+    use softlub::full::wall::{lift_curve, SteadyMotion};
+    if a.kappa.is_nan() || a.kappa <= 0.0 {
+        anyhow::bail!("--plot-lift needs --kappa > 0 (the largest compliance drawn)");
+    }
     let grid = GridOptions {
         n_grid: a.n_grid,
         half_width: a.half_width,
         ..GridOptions::default()
     };
-    if a.kappa.is_nan() || a.kappa <= 0.0 {
-        anyhow::bail!("--plot-lift needs --kappa > 0 (the largest compliance drawn)");
-    }
-    let colors = [Rgb::BLUE, Rgb::ORANGE, Rgb::GREEN, Rgb::RED];
-    let mut panel = Panel::new("lift over compliance", "compliance kappa", "D_perp / kappa");
-    let mut notes = Vec::new();
-    for (law, color) in plotted_laws(a).into_iter().zip(colors) {
-        let mut pts = Vec::new();
-        for j in 1..=16 {
-            let k = a.kappa * j as f64 / 16.0;
-            match steady_forces_on(&law, a.delta, a.x_dot, a.theta_dot, k, a.epsilon, &grid) {
-                Ok(f) => pts.push((k, f.full.d_perp / k)),
-                Err(e) => {
-                    notes.push(format!(
-                        "{}: no steady solution from kappa = {k}: {e}",
-                        law.name()
-                    ));
-                    break;
-                }
-            }
-        }
-        let first = softlub::full::wall::first_order_drags(
-            &law,
-            a.delta,
-            a.x_dot,
-            a.theta_dot,
-            1.0,
-            a.epsilon,
-        )
-        .d_perp
-            - softlub::full::wall::first_order_drags(
-                &law,
-                a.delta,
-                a.x_dot,
-                a.theta_dot,
-                0.0,
-                a.epsilon,
-            )
-            .d_perp;
-        let label = match law {
-            WallLaw::KelvinVoigt { tau } => format!("kelvin-voigt, tau = {tau}"),
-            WallLaw::Poroelastic { tau_p, .. } => format!("poroelastic, tau_p = {tau_p}"),
-            l => l.name().to_string(),
-        };
-        panel.curves.push(Curve::new(label.clone(), pts, color));
-        panel
-            .lines
-            .push(RefLine::h(format!("{label}: small-kappa limit"), first));
-    }
-    notes.push(
-        "curves: full steady thin-film solutions; dashed lines: the small-compliance closed forms \
-         (docs/wall-laws.md); the Kelvin-Voigt and poroelastic limits are the expansions in tau X_G'"
-            .to_string(),
-    );
-    Ok(Figure {
-        title: "Steady lift against wall compliance, by wall law".to_string(),
-        subtitle: format!(
-            "Delta = {}, X_G' = {}, Theta' = {}, epsilon = {} (N = {}, L = {})",
-            a.delta, a.x_dot, a.theta_dot, a.epsilon, a.n_grid, a.half_width
-        ),
-        panels: vec![panel],
-        columns: 1,
-        notes,
-        panel_size: (900, 560),
-    })
+    let motion = SteadyMotion {
+        delta: a.delta,
+        x_dot: a.x_dot,
+        theta_dot: a.theta_dot,
+    };
+    let curves: Vec<_> = plotted_laws(a)
+        .iter()
+        .map(|law| lift_curve(law, motion, a.kappa, a.epsilon, &grid, 16))
+        .collect();
+    Ok(softlub_plot::panels::lift_figure(
+        &curves, motion, a.epsilon, &grid,
+    ))
 }
 
 /// Entry point of `softlub forces`.

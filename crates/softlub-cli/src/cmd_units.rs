@@ -2,7 +2,7 @@
 //! wall regime and validity checks.
 
 use anyhow::Context;
-use softlub::units::{Conversion, PhysicalInput, PoroChoice, Status};
+use softlub::units::{Conversion, PhysicalInput, PoroChoice};
 
 /// The SI flags of a physical problem; the same keys as the `[physical]`
 /// table of a run config. Reusable by other subcommands (`#[command(flatten)]`).
@@ -146,7 +146,7 @@ pub fn run(args: &UnitsArgs) -> anyhow::Result<()> {
     let out = if args.json {
         serde_json::to_string_pretty(&conv.summary())? + "\n"
     } else {
-        table(&conv)
+        conv.table()
     };
     use std::io::Write;
     let mut stdout = std::io::stdout().lock();
@@ -173,184 +173,4 @@ pub fn load_physical(path: &std::path::Path) -> anyhow::Result<PhysicalInput> {
         .clone()
         .try_into()
         .map_err(|e| anyhow::anyhow!("{}: [physical]: {}", path.display(), one_line(e)))
-}
-
-/// A number with 5 significant digits, plain in [1e-3, 1e5), else
-/// scientific; trailing zeros trimmed.
-fn num(x: f64) -> String {
-    fn trim(m: &str) -> &str {
-        if m.contains('.') {
-            m.trim_end_matches('0').trim_end_matches('.')
-        } else {
-            m
-        }
-    }
-    if x == 0.0 {
-        "0".into()
-    } else if (1e-3..1e5).contains(&x.abs()) {
-        let digits = (4 - x.abs().log10().floor() as i32).max(0) as usize;
-        trim(&format!("{x:.digits$}")).to_string()
-    } else {
-        let s = format!("{x:.4e}");
-        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-        format!("{}e{e}", trim(m))
-    }
-}
-
-/// The human-readable report.
-pub fn table(conv: &Conversion) -> String {
-    use std::fmt::Write;
-    let p = conv.params();
-    let s = conv.scales();
-    let w = conv.wall();
-    let i = conv.initial().state();
-    let mut o = String::new();
-    let _ = writeln!(o, "dimensionless parameters (section II)");
-    let _ = writeln!(o, "  epsilon   {:>12}   delta0 / r", num(p.epsilon()));
-    let _ = writeln!(o, "  xi        {:>12}   damping ratio", num(p.xi()));
-    let _ = writeln!(
-        o,
-        "  kappa     {:>12}   compliance (elastic {}, factor {})",
-        num(p.kappa()),
-        num(w.kappa_elastic),
-        num(w.kappa_factor)
-    );
-    let _ = writeln!(
-        o,
-        "  alpha     {:>12}   rad ({} deg)",
-        num(p.alpha()),
-        num(p.alpha().to_degrees())
-    );
-    if let Some(wl) = conv.wall_laws() {
-        let _ = writeln!(o, "wall laws (docs/wall-laws.md)");
-        let _ = writeln!(
-            o,
-            "  thickness {:>12}   T = h_s / sqrt(2 r delta0); Poisson ratio {}",
-            num(wl.thickness),
-            num(wl.poisson)
-        );
-        let _ = writeln!(
-            o,
-            "  R         {:>12}   compressibility (lambda + 2 mu) T^2 / (3 mu)",
-            num(wl.compressibility)
-        );
-        let _ = writeln!(
-            o,
-            "  kappa     {:>12}   winkler, kelvin-voigt",
-            num(wl.kappa_winkler)
-        );
-        let _ = writeln!(
-            o,
-            "  kappa     {:>12}   incompressible",
-            num(wl.kappa_incompressible)
-        );
-        if let Some(tau) = wl.tau {
-            let _ = writeln!(
-                o,
-                "  tau       {:>12}   kelvin-voigt relaxation time",
-                num(tau)
-            );
-        }
-        let _ = writeln!(o, "  applies   {:>12}   {}", wl.recommended, wl.reason);
-    }
-    let _ = writeln!(o, "scales");
-    let _ = writeln!(
-        o,
-        "  c         {:>12}   m/s  sqrt(2 g r rho*/rho)",
-        num(s.c)
-    );
-    let _ = writeln!(
-        o,
-        "  t_scale   {:>12}   s    r sqrt(2 eps) / c",
-        num(s.t_scale)
-    );
-    let _ = writeln!(
-        o,
-        "  p_scale   {:>12}   Pa   eta c sqrt(2) / (r eps^1.5)",
-        num(s.p_scale)
-    );
-    let _ = writeln!(
-        o,
-        "  lengths   gap {} m, tangential {} m, angle {} rad",
-        num(s.gap),
-        num(s.tangential),
-        num(s.angle)
-    );
-    let _ = writeln!(
-        o,
-        "  speeds    gap {} m/s, tangential {} m/s, angular {} rad/s",
-        num(s.gap_velocity),
-        num(s.tangential_velocity),
-        num(s.angular_velocity)
-    );
-    let _ = writeln!(
-        o,
-        "initial state   Delta = 1, Delta' = {}, X_G' = {}, Theta' = {}",
-        num(i.delta_dot),
-        num(i.x_g_dot),
-        num(i.theta_dot)
-    );
-    let _ = writeln!(o, "wall regime     {}: {}", w.regime.name(), w.reason);
-    if let Some(th) = conv.threshold() {
-        let _ = writeln!(
-            o,
-            "threshold       U_c = {} -> u_c = {} m/s (tresh); Delta_c1 = {} ({} m){}",
-            num(th.u_c),
-            num(th.u_c_si),
-            num(th.delta_c1),
-            num(th.delta_c1_si),
-            if th.applies {
-                ""
-            } else {
-                ", > 1: the threshold argument does not apply"
-            }
-        );
-    }
-    if let Some(th) = conv.threshold() {
-        let v = conv.physical().x_dot0;
-        if v != 0.0 && th.u_c_si > 0.0 {
-            let f = v.abs() / th.u_c_si;
-            let _ = writeln!(
-                o,
-                "                initial speed {} m/s = {} u_c: {} the threshold",
-                num(v),
-                num(f),
-                if f > 1.0 { "above" } else { "below" }
-            );
-        }
-    }
-    if let Some(ss) = conv.steady_sliding() {
-        let _ = writeln!(
-            o,
-            "steady sliding  U_inf = {} -> {} m/s (ssv); Delta_inf = {} -> {} m (ssh)",
-            num(ss.u_inf),
-            num(ss.u_inf_si),
-            num(ss.delta_inf),
-            num(ss.delta_inf_si)
-        );
-    }
-    let _ = writeln!(o, "validity checks (pass when value <= threshold)");
-    for c in conv.checks() {
-        let status = match c.status {
-            Status::Pass => "pass",
-            Status::Warn => "WARN",
-        };
-        let _ = writeln!(
-            o,
-            "  {:<26} {:>11} <= {:<6} {status}  {}",
-            c.name,
-            num(c.value),
-            num(c.threshold),
-            c.description
-        );
-    }
-    if conv.warnings().is_empty() {
-        let _ = writeln!(o, "warnings: none");
-    } else {
-        let _ = writeln!(o, "warnings:");
-        for wmsg in conv.warnings() {
-            let _ = writeln!(o, "  - {wmsg}");
-        }
-    }
-    o
 }

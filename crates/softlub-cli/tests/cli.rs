@@ -290,6 +290,38 @@ fn compare_runs_three_models_and_draws_them() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
 
+/// `forces --plot-lift` draws one curve per wall law with its small-kappa
+/// limit; the SVG names each law, and a non-positive --kappa is refused.
+#[test]
+fn forces_plot_lift_draws_every_law() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("lift.svg");
+    let (code, _, err) = softlub(&[
+        "forces",
+        "--kappa",
+        "0.01",
+        "--n-grid",
+        "101",
+        "--plot-lift",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let svg = std::fs::read_to_string(&out).unwrap();
+    for law in ["winkler", "incompressible", "kelvin-voigt", "poroelastic"] {
+        assert!(svg.contains(law), "{law} missing from the lift figure");
+    }
+    assert!(svg.contains("small-κ limit"));
+    let (code, _, err) = softlub(&[
+        "forces",
+        "--kappa",
+        "0",
+        "--plot-lift",
+        out.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--kappa > 0"), "{err}");
+}
+
 /// `forces --wall LAW` for every law, and `--torque-free` reports the spin
 /// (`theta_dot`) at which the torque vanishes, against the closed form
 /// -(21/256) kappa^2 X_G'^3 / Delta^5 on a Winkler wall at small kappa

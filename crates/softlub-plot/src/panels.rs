@@ -358,7 +358,12 @@ pub fn snapshots_figure(
         Rgb::SKY,
     ];
     let mut p = Panel::new("(a) pressure", "$s = X - X_G$", "$P$");
-    let mut h = Panel::new("(b) gap", "$s = X - X_G$", r"$H = \Delta + s^2 + \kappa P$");
+    let gap = if full.wall == softlub::full::WallLaw::Winkler {
+        r"$H = \Delta + s^2 + \kappa P$"
+    } else {
+        r"$H = \Delta + s^2 + d$"
+    };
+    let mut h = Panel::new("(b) gap", "$s = X - X_G$", gap);
     for (i, sn) in snaps.iter().enumerate() {
         let color = palette[i % palette.len()];
         // Past the palette, the same colours again, dashed.
@@ -386,10 +391,71 @@ pub fn snapshots_figure(
         panels: vec![p, h],
         columns: 2,
         notes: vec![format!(
-            "softlub::full, N = {} grid nodes, half-width L = {}; the wall deflection is -κP.",
-            full.n_grid, full.half_width
+            "softlub::full, N = {} grid nodes, half-width L = {}, wall law {} (docs/wall-laws.md).",
+            full.n_grid,
+            full.half_width,
+            full.wall.name()
         )],
         panel_size: (640, 440),
+    }
+}
+
+/// The lift over compliance, `D_perp / kappa` against `kappa`, one curve
+/// per wall law (full steady solutions) with its small-compliance limit as
+/// a reference line (`softlub forces --plot-lift`).
+pub fn lift_figure(
+    curves: &[softlub::full::wall::LiftCurve],
+    motion: softlub::full::wall::SteadyMotion,
+    epsilon: f64,
+    grid: &softlub::full::GridOptions,
+) -> Figure {
+    use softlub::full::WallLaw;
+    let colors = [Rgb::BLUE, Rgb::ORANGE, Rgb::GREEN, Rgb::RED, Rgb::PURPLE];
+    let mut panel = Panel::new(
+        "lift over compliance",
+        r"compliance $\kappa$",
+        r"$D_\perp / \kappa$",
+    );
+    let mut notes = Vec::new();
+    for (c, color) in curves.iter().zip(colors.iter().cycle()) {
+        let label = match c.law {
+            WallLaw::KelvinVoigt { tau } => format!(r"kelvin-voigt, $\tau$ = {}", number(tau)),
+            WallLaw::Poroelastic { tau_p, .. } => {
+                format!(r"poroelastic, $\tau_p$ = {}", number(tau_p))
+            }
+            l => l.name().to_string(),
+        };
+        if let Some(why) = &c.stopped {
+            notes.push(format!("{}: {why}", c.law.name()));
+        }
+        panel
+            .curves
+            .push(Curve::new(label.clone(), c.points.clone(), *color));
+        panel.lines.push(RefLine::h(
+            format!("{label}: small-κ limit"),
+            c.small_kappa_limit,
+        ));
+    }
+    notes.push(
+        "curves: full steady thin-film solutions; reference lines: the small-compliance closed forms \
+         (docs/wall-laws.md); the Kelvin-Voigt and poroelastic limits are the expansions in τ X_G′"
+            .to_string(),
+    );
+    Figure {
+        title: "Steady lift against wall compliance, by wall law".to_string(),
+        subtitle: format!(
+            "Δ = {}, X_G′ = {}, Θ′ = {}, ε = {} (N = {}, L = {})",
+            number(motion.delta),
+            number(motion.x_dot),
+            number(motion.theta_dot),
+            number(epsilon),
+            grid.n_grid,
+            number(grid.half_width)
+        ),
+        panels: vec![panel],
+        columns: 1,
+        notes,
+        panel_size: (900, 560),
     }
 }
 

@@ -80,6 +80,44 @@ impl fmt::Display for Fixed {
     }
 }
 
+/// A number with five significant digits for tables read by people
+/// (`softlub units`): plain in `[1e-3, 1e5)`, else with an exponent, trailing
+/// zeros trimmed. Honours width and alignment (`{:>12}`).
+///
+/// ```
+/// use softlub::format::Sig;
+/// assert_eq!(Sig(0.0123456789).to_string(), "0.012346");
+/// assert_eq!(Sig(2.5).to_string(), "2.5");
+/// assert_eq!(Sig(123456.0).to_string(), "1.2346e5");
+/// assert_eq!(format!("{:>6}", Sig(0.5)), "   0.5");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sig(pub f64);
+
+impl fmt::Display for Sig {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fn trim(m: &str) -> &str {
+            if m.contains('.') {
+                m.trim_end_matches('0').trim_end_matches('.')
+            } else {
+                m
+            }
+        }
+        let x = self.0;
+        let text = if x == 0.0 || !x.is_finite() {
+            format!("{}", Num(x))
+        } else if (1e-3..1e5).contains(&x.abs()) {
+            let digits = (4 - x.abs().log10().floor() as i32).max(0) as usize;
+            trim(&format!("{x:.digits$}")).to_string()
+        } else {
+            let s = format!("{x:.4e}");
+            let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+            format!("{}e{e}", trim(m))
+        };
+        f.pad(&text)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -35,6 +35,7 @@
 
 mod physical;
 mod poroelastic;
+mod report;
 mod scales;
 mod validity;
 mod wall_law;

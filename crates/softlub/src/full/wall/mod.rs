@@ -26,10 +26,12 @@
 
 mod incompressible;
 pub mod layer;
+mod lift_curve;
 mod small_compliance;
 mod standard_solid;
 
 pub use incompressible::Incompressible;
+pub use lift_curve::{lift_curve, LiftCurve, SteadyMotion};
 pub use small_compliance::first_order_drags;
 pub use standard_solid::StandardSolid;
 
