@@ -40,6 +40,7 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 mod block_tri;
+mod dynamics;
 mod forces;
 mod grid;
 mod rosenbrock;
@@ -50,6 +51,7 @@ mod torque_free;
 mod two_field;
 pub mod wall;
 
+pub use dynamics::FullModel;
 pub use forces::{rigid_pressure, Forces};
 pub use grid::{Grid, GridOptions, DEFAULT_HALF_WIDTH, DEFAULT_N_GRID};
 pub use solver::{run, write_snapshots_csv, write_snapshots_to, Breakdown, FullRun, Snapshot};

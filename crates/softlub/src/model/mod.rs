@@ -19,8 +19,9 @@ pub(crate) use asymptotic::{a_coef as asymptotic_a, m_z as asymptotic_m_z};
 pub use order_reduced::OrderReduced;
 pub use rigid::Rigid;
 
-use crate::params::{Params, State};
-use crate::solve::{Block, Diagnostics, ModelKind};
+use crate::error::Result;
+use crate::params::{InitialState, Params, State};
+use crate::solve::{Block, Diagnostics, ModelKind, Run, SolveOptions};
 
 /// A zero of det M: where a block of the mass matrix is singular.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -63,6 +64,41 @@ pub trait Model: Send + Sync {
         dy[3] = a[0];
         dy[4] = a[1];
         dy[5] = a[2];
+    }
+}
+
+/// What the driver integrates: every model, ODE or not, behind one call.
+///
+/// The ODE models (every [`Model`]) are integrated by [`crate::solve::run`]
+/// (DOP853, switching to RADAU5 when stiff); the full thin-film model
+/// ([`crate::full::FullModel`]) by its own Rosenbrock solver on a grid.
+/// [`crate::Problem::dynamics`] builds one from the problem's
+/// [`ModelKind`] and [`crate::Problem::solve`] calls it: a new model is a new
+/// implementation of this trait and one more variant of `ModelKind`.
+pub trait Dynamics: Send + Sync {
+    /// Integrate from `initial` with `opts`.
+    ///
+    /// # Errors
+    /// Invalid options, or a failure of the solver (see each model).
+    fn integrate(&self, initial: InitialState, opts: &SolveOptions) -> Result<Integrated>;
+}
+
+/// A finished integration: the run, and the pressure and gap snapshots a
+/// model with a film field takes (empty for the ODE models).
+#[derive(Debug, Clone)]
+pub struct Integrated {
+    /// The trajectory and its shape summary.
+    pub run: Run,
+    /// Snapshots `P(s)`, `H(s)` at the requested times (full model only).
+    pub snapshots: Vec<crate::full::Snapshot>,
+}
+
+impl<M: Model> Dynamics for M {
+    fn integrate(&self, initial: InitialState, opts: &SolveOptions) -> Result<Integrated> {
+        Ok(Integrated {
+            run: crate::solve::run(self, initial, opts)?,
+            snapshots: Vec::new(),
+        })
     }
 }
 

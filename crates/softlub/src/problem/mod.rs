@@ -35,10 +35,10 @@ pub use solution::{
 
 use crate::closed_form::Predictions;
 use crate::error::{Error, Result};
-use crate::full::FullOptions;
-use crate::model::{Asymptotic, OrderReduced, Rigid};
+use crate::full::{FullModel, FullOptions};
+use crate::model::{Asymptotic, Dynamics, OrderReduced, Rigid};
 use crate::params::{InitialState, Params, Preset};
-use crate::solve::{run, ModelKind, Run, Shape, SolveOptions};
+use crate::solve::{ModelKind, Run, SolveOptions};
 use crate::units::{Conversion, PhysicalInput};
 use serde::{Deserialize, Serialize};
 
@@ -177,24 +177,24 @@ impl Problem {
     /// As [`Problem::solve`].
     pub fn integrate(&self) -> Result<(Run, Vec<crate::full::Snapshot>)> {
         self.validate()?;
-        let (p, i, o) = (self.params, self.initial, &self.opts);
-        let run = match self.model {
-            ModelKind::Asymptotic => run(&Asymptotic::new(p), i, o)?,
-            ModelKind::Rigid => run(&Rigid::new(p), i, o)?,
-            ModelKind::OrderReduced => run(&OrderReduced::new(p), i, o)?,
-            ModelKind::Full => {
-                let fr = crate::full::run(&p, i, o, &self.full)?;
-                let shape = Shape::from_samples(&fr.trajectory.samples);
-                return Ok((
-                    Run {
-                        trajectory: fr.trajectory,
-                        shape,
-                    },
-                    fr.snapshots,
-                ));
-            }
-        };
-        Ok((run, Vec::new()))
+        let done = self.dynamics().integrate(self.initial, &self.opts)?;
+        Ok((done.run, done.snapshots))
+    }
+
+    /// The model of this problem as the driver's one trait: the ODE models
+    /// and the full model (with this problem's grid, wall and tolerance
+    /// options) alike.
+    pub fn dynamics(&self) -> Box<dyn Dynamics> {
+        let p = self.params;
+        match self.model {
+            ModelKind::Asymptotic => Box::new(Asymptotic::new(p)),
+            ModelKind::Rigid => Box::new(Rigid::new(p)),
+            ModelKind::OrderReduced => Box::new(OrderReduced::new(p)),
+            ModelKind::Full => Box::new(FullModel {
+                params: p,
+                options: self.full.clone(),
+            }),
+        }
     }
 }
 
