@@ -3,10 +3,8 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use serde_json::{json, Value};
-use softlub::full::{steady_forces_on, torque_free, GridOptions, SteadyForces, WallLaw};
+use softlub::full::{GridOptions, SteadyProblem, WallLaw};
 
-use crate::cmd_run::jnum;
 use crate::wall_args::WallArgs;
 
 /// Arguments of `softlub forces`.
@@ -64,60 +62,21 @@ pub struct ForcesArgs {
     pub plot_lift: Option<std::path::PathBuf>,
 }
 
-/// The JSON document printed by `softlub forces --json`: keys `d_perp`,
-/// `d_p_par`, `d_sigma_par`, `asymptotic.{d_perp, d_p_par, d_sigma_par}`,
-/// `deflection_ratio`, `input`.
-pub fn forces_json(a: &ForcesArgs, f: &SteadyForces) -> Value {
-    let mut v = json!({
-            "d_perp": jnum(f.full.d_perp),
-            "d_p_par": jnum(f.full.d_p_par),
-            "d_sigma_par": jnum(f.full.d_sigma_par),
-            "asymptotic": {
-                "d_perp": jnum(f.asymptotic.d_perp),
-                "d_p_par": jnum(f.asymptotic.d_p_par),
-                "d_sigma_par": jnum(f.asymptotic.d_sigma_par),
-            },
-            "deflection_ratio": jnum(f.deflection_ratio),
-            "input": {
-                "delta": a.delta, "x_dot": a.x_dot, "theta_dot": a.theta_dot,
-                "kappa": a.kappa, "epsilon": a.epsilon,
-                "n_grid": a.n_grid, "half_width": a.half_width,
-            },
-    });
-    if let Ok(Ok(Value::Object(law))) = a.wall.law().map(serde_json::to_value) {
-        // the law's name under "wall" and its parameters beside it
-        for (k, x) in law {
-            v["input"][k] = x;
-        }
+impl ForcesArgs {
+    /// The question these flags ask.
+    pub fn problem(&self) -> Result<SteadyProblem> {
+        Ok(SteadyProblem {
+            delta: self.delta,
+            x_dot: self.x_dot,
+            theta_dot: self.theta_dot,
+            kappa: self.kappa,
+            epsilon: self.epsilon,
+            n_grid: self.n_grid,
+            half_width: self.half_width,
+            wall: self.wall.law()?,
+            torque_free: self.torque_free,
+        })
     }
-    v
-}
-
-/// The drags of `a`: at the given spin, or at the torque-free spin (then
-/// also returned).
-pub fn compute(a: &ForcesArgs) -> Result<(SteadyForces, Option<f64>, WallLaw)> {
-    let grid = GridOptions {
-        n_grid: a.n_grid,
-        half_width: a.half_width,
-        ..GridOptions::default()
-    };
-    let law = a.wall.law()?;
-    if a.torque_free {
-        let t = torque_free(&law, a.delta, a.x_dot, a.kappa, a.epsilon, &grid)
-            .context("torque-free spin")?;
-        return Ok((t.forces, Some(t.theta_dot), law));
-    }
-    let f = steady_forces_on(
-        &law,
-        a.delta,
-        a.x_dot,
-        a.theta_dot,
-        a.kappa,
-        a.epsilon,
-        &grid,
-    )
-    .context("steady forces")?;
-    Ok((f, None, law))
 }
 
 /// The laws drawn by `--plot-lift` (Kelvin–Voigt and poroelastic with the
@@ -176,21 +135,22 @@ pub fn run(a: &ForcesArgs) -> Result<()> {
         println!("wrote {}", path.display());
         return Ok(());
     }
-    let (f, spin, law) = compute(a)?;
-    if a.json {
-        let mut v = forces_json(a, &f);
-        if let Some(om) = spin {
-            v["theta_dot"] = jnum(om);
-            v["input"]["torque_free"] = Value::Bool(true);
-        }
-        println!("{}", serde_json::to_string_pretty(&v)?);
+    let q = a.problem()?;
+    let r = q.solve().context(if q.torque_free {
+        "torque-free spin"
     } else {
-        let om = spin.unwrap_or(a.theta_dot);
+        "steady forces"
+    })?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        let law = q.wall;
         println!(
-            "steady motion: Delta = {}, X_G' = {}, Theta' = {om}{}, kappa = {}, epsilon = {}, wall {} (N = {}, L = {})",
+            "steady motion: Delta = {}, X_G' = {}, Theta' = {}{}, kappa = {}, epsilon = {}, wall {} (N = {}, L = {})",
             a.delta,
             a.x_dot,
-            if spin.is_some() { " (torque-free)" } else { "" },
+            r.theta_dot.unwrap_or(a.theta_dot),
+            if q.torque_free { " (torque-free)" } else { "" },
             a.kappa,
             a.epsilon,
             law.name(),
@@ -204,9 +164,9 @@ pub fn run(a: &ForcesArgs) -> Result<()> {
         };
         println!("{:<14} {:>16} {:>16}", "", "full", asym);
         for (name, x, y) in [
-            ("D_perp", f.full.d_perp, f.asymptotic.d_perp),
-            ("D_p_par", f.full.d_p_par, f.asymptotic.d_p_par),
-            ("D_sigma_par", f.full.d_sigma_par, f.asymptotic.d_sigma_par),
+            ("D_perp", r.full.d_perp, r.asymptotic.d_perp),
+            ("D_p_par", r.full.d_p_par, r.asymptotic.d_p_par),
+            ("D_sigma_par", r.full.d_sigma_par, r.asymptotic.d_sigma_par),
         ] {
             println!("{name:<14} {x:>16.8e} {y:>16.8e}");
         }
@@ -217,8 +177,8 @@ pub fn run(a: &ForcesArgs) -> Result<()> {
             } else {
                 "max|d|"
             },
-            f.deflection_ratio,
-            if f.deflection_ratio > 0.1 {
+            r.deflection_ratio,
+            if r.deflection_ratio > 0.1 {
                 "  (large: the first-order theory is not reliable)"
             } else {
                 ""
@@ -239,42 +199,22 @@ mod tests {
         a: ForcesArgs,
     }
 
-    /// `--json` has the keys of issue 6 and the lift of a slow slider is
-    /// 3 pi kappa / 8 (Eq. (3drag)) to within O(kappa).
+    /// The flags ask the library's question: the drags equal
+    /// `steady_forces` on the same grid.
     #[test]
-    fn json_keys_and_values() {
+    fn flags_make_the_steady_problem() {
         let cli = Cli::parse_from([
-            "forces",
-            "--delta",
-            "1",
-            "--x-dot",
-            "1",
-            "--theta-dot",
-            "0",
-            "--kappa",
-            "0.001",
-            "--epsilon",
-            "0.1",
-            "--n-grid",
-            "801",
-            "--json",
+            "forces", "--delta", "0.8", "--x-dot", "1.5", "--kappa", "0.01", "--n-grid", "101",
         ]);
-        let a = cli.a;
+        let q = cli.a.problem().unwrap();
+        let r = q.solve().unwrap();
         let g = GridOptions {
-            n_grid: a.n_grid,
-            half_width: a.half_width,
+            n_grid: 101,
             ..GridOptions::default()
         };
-        let f = softlub::full::steady_forces(a.delta, a.x_dot, a.theta_dot, a.kappa, a.epsilon, &g)
-            .unwrap();
-        let v = forces_json(&a, &f);
-        for k in ["d_perp", "d_p_par", "d_sigma_par"] {
-            assert!(v[k].is_f64(), "{k}");
-            assert!(v["asymptotic"][k].is_f64(), "asymptotic.{k}");
-        }
-        let lift = 3.0 * std::f64::consts::PI / 8.0 * 1e-3;
-        assert!((v["d_perp"].as_f64().unwrap() - lift).abs() < 1e-3 * lift + 1e-6);
-        assert_eq!(v["asymptotic"]["d_sigma_par"].as_f64().unwrap(), 0.0);
+        let f = softlub::full::steady_forces(0.8, 1.5, 0.0, 0.01, 0.1, &g).unwrap();
+        assert_eq!(r.full, f.full);
+        assert_eq!(q.wall, WallLaw::Winkler);
     }
 
     #[test]

@@ -1,11 +1,10 @@
 //! The stand-alone functions: presets, SI conversion, steady forces.
 
-use crate::convert::{from_table, json_to_py, to_py};
+use crate::convert::{from_table, to_py};
 use crate::errors::{detached, guarded};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde_json::json;
-use softlub::full::{steady_forces, GridOptions};
+use softlub::full::{GridOptions, SteadyProblem, WallLaw};
 use softlub::units::{Conversion, PhysicalInput};
 use softlub::{Preset, Problem};
 
@@ -70,9 +69,13 @@ pub fn grid_count(py: Python<'_>, field: &'static str, n: i64) -> PyResult<usize
 /// pressure drag, Eq. (dragp)), ``d_sigma_par`` (shear drag, Eq. (drags)),
 /// the same under ``asymptotic``, the ``deflection_ratio`` ``kappa max|P| /
 /// Delta`` and the ``input``. ``n_grid`` (default 201) and ``half_width``
-/// (default 20) set the grid in ``s = X - X_G``.
+/// (default 20) set the grid in ``s = X - X_G``. ``wall`` (``winkler``,
+/// ``incompressible``, ``kelvin-voigt``, ``poroelastic``) with ``tau`` or
+/// ``tau_p``, ``phi``, ``beta_m`` chooses the wall law
+/// (docs/wall-laws.md); ``torque_free=True`` solves for the spin at which
+/// the torque vanishes (key ``theta_dot``) instead of using ``theta_dot``.
 #[pyfunction]
-#[pyo3(signature = (delta=1.0, x_dot=1.0, theta_dot=0.0, kappa=0.1, epsilon=0.1, n_grid=None, half_width=None))]
+#[pyo3(signature = (delta=1.0, x_dot=1.0, theta_dot=0.0, kappa=0.1, epsilon=0.1, n_grid=None, half_width=None, wall=None, tau=None, tau_p=None, phi=None, beta_m=None, torque_free=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn forces<'py>(
     py: Python<'py>,
@@ -83,33 +86,32 @@ pub fn forces<'py>(
     epsilon: f64,
     n_grid: Option<i64>,
     half_width: Option<f64>,
+    wall: Option<String>,
+    tau: Option<f64>,
+    tau_p: Option<f64>,
+    phi: Option<f64>,
+    beta_m: Option<f64>,
+    torque_free: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let d = GridOptions::default();
-    let grid = GridOptions {
+    let law = WallLaw::from_keys(wall.as_deref(), tau, tau_p, phi, beta_m)
+        .map_err(|e| crate::errors::to_py(py, &e))?;
+    let q = SteadyProblem {
+        delta,
+        x_dot,
+        theta_dot,
+        kappa,
+        epsilon,
         n_grid: match n_grid {
             Some(n) => grid_count(py, "n_grid", n)?,
             None => d.n_grid,
         },
         half_width: half_width.unwrap_or(d.half_width),
-        ..d
+        wall: law,
+        torque_free,
     };
-    let g = grid;
-    let f = detached(py, move || {
-        steady_forces(delta, x_dot, theta_dot, kappa, epsilon, &g)
-    })?;
-    let v = json!({
-        "d_perp": f.full.d_perp,
-        "d_p_par": f.full.d_p_par,
-        "d_sigma_par": f.full.d_sigma_par,
-        "asymptotic": f.asymptotic,
-        "deflection_ratio": f.deflection_ratio,
-        "input": {
-            "delta": delta, "x_dot": x_dot, "theta_dot": theta_dot,
-            "kappa": kappa, "epsilon": epsilon,
-            "n_grid": grid.n_grid, "half_width": grid.half_width,
-        },
-    });
-    json_to_py(py, &v)
+    let r = detached(py, move || q.solve())?;
+    to_py(py, &r)
 }
 
 /// The closed forms of a problem: the `softlub predict --json` document.

@@ -47,6 +47,23 @@ def test_full_model_equals_cli_json(cli):
     assert sol.diagnostics == ["h_min", "deflection_to_gap", "volume_defect"]
 
 
+@pytest.mark.parametrize("wall", [dict(wall="kelvin-voigt", tau=0.05),
+                                  dict(wall="incompressible"),
+                                  dict(wall="poroelastic", tau_p=0.5, phi=0.3, beta_m=0.1)])
+def test_wall_laws_equal_cli_json(cli, wall):
+    # the wall-law keys of a run config are keywords, with the CLI's meaning
+    args = dict(preset="fig2", model="full", t_end=0.5, n_grid=101, samples=11, **wall)
+    flags = []
+    for k, v in wall.items():
+        flags += ["--" + k.replace("_", "-"), v]
+    want = cli("run", "--preset", "fig2", "--model", "full", "--t-end", 0.5,
+               "--n-grid", 101, "--samples", 11, *flags, "--json")
+    sol = softlub.run(**args)
+    assert_close(sol.summary(), want, rtol=1e-12)
+    winkler = softlub.run(preset="fig2", model="full", t_end=0.5, n_grid=101, samples=11)
+    assert sol.final["delta"] != winkler.final["delta"]
+
+
 @pytest.mark.parametrize("model", ["asymptotic", "rigid", "order-reduced", "full"])
 def test_columns_equal_cli_csv(cli_path, tmp_path, model):
     import subprocess

@@ -58,6 +58,18 @@ def test_forces_equals_cli(cli):
     assert got["asymptotic"]["d_perp"] == pytest.approx(0.05 * 3 * math.pi / 8, rel=1e-14)
 
 
+def test_forces_wall_laws_and_torque_free_equal_cli(cli):
+    want = cli("forces", "--kappa", 0.05, "--n-grid", 101, "--wall", "kelvin-voigt",
+               "--tau", 0.2, "--torque-free", "--json")
+    got = softlub.forces(kappa=0.05, n_grid=101, wall="kelvin-voigt", tau=0.2, torque_free=True)
+    assert got == want
+    assert got["input"]["wall"] == "kelvin-voigt" and got["input"]["torque_free"] is True
+    # the torque vanishes at the spin found
+    assert abs(got["d_sigma_par"]) < 1e-6 and got["theta_dot"] != 0.0
+    with pytest.raises(softlub.InputError, match="tau applies to wall = kelvin-voigt"):
+        softlub.forces(tau=0.1)
+
+
 def test_forces_bad_input():
     with pytest.raises(softlub.ParameterError) as e:
         softlub.forces(-1.0, 1.0)

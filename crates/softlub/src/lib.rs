@@ -50,6 +50,15 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
+//! [`Problem::solve`] dispatches once: [`Problem::dynamics`] gives the model
+//! as a [`model::Dynamics`], the one trait the driver integrates. Every ODE
+//! model (a [`model::Model`]: forcing, mass matrix solved in closed form,
+//! singular heights, diagnostics) is integrated by [`solve::run`]; the full
+//! thin-film model, [`full::FullModel`], by its Rosenbrock solver, with its
+//! wall law ([`full::WallLaw`], one file per law under `full/wall/`) in its
+//! options. Steady prescribed motion is a value too: [`full::SteadyProblem`]
+//! (what `softlub forces` asks) solves to a [`full::ForcesReport`].
+//!
 //! Underneath, the models and the integrator driver can be called directly:
 //!
 //! ```

@@ -275,11 +275,19 @@ def forces(
     epsilon: float = 0.1,
     n_grid: Optional[int] = None,
     half_width: Optional[float] = None,
+    wall: Optional[str] = None,
+    tau: Optional[float] = None,
+    tau_p: Optional[float] = None,
+    phi: Optional[float] = None,
+    beta_m: Optional[float] = None,
+    torque_free: bool = False,
 ) -> Dict[str, Any]:
     """Steady drags from the full thin-film equation beside the first-order
     Eq. (3drag) (the ``softlub forces --json`` dict): ``d_perp``,
     ``d_p_par`` (Eq. (dragp)), ``d_sigma_par`` (Eq. (drags)),
-    ``asymptotic``, ``deflection_ratio``, ``input``."""
+    ``asymptotic``, ``deflection_ratio``, ``input``. ``wall`` and its
+    parameters choose the wall law (docs/wall-laws.md); ``torque_free``
+    solves for the spin at which the torque vanishes (key ``theta_dot``)."""
 
 def units(**physical: Any) -> Dict[str, Any]:
     """SI inputs to the dimensionless groups (the ``softlub units --json``

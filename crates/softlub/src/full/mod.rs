@@ -46,6 +46,7 @@ mod grid;
 mod rosenbrock;
 mod solver;
 mod steady;
+mod steady_problem;
 mod thin_film;
 mod torque_free;
 mod two_field;
@@ -56,8 +57,10 @@ pub use forces::{rigid_pressure, Forces};
 pub use grid::{Grid, GridOptions, DEFAULT_HALF_WIDTH, DEFAULT_N_GRID};
 pub use solver::{run, write_snapshots_csv, write_snapshots_to, Breakdown, FullRun, Snapshot};
 pub use steady::{
-    steady_forces, steady_forces_on, terminal_sliding, SteadyForces, TerminalSliding,
+    steady_forces, steady_forces_on, terminal_sliding, terminal_sliding_on, SteadyForces,
+    TerminalSliding,
 };
+pub use steady_problem::{ForcesReport, SteadyProblem};
 pub use torque_free::{torque_free, torque_free_small_compliance, TorqueFree};
 pub use wall::WallLaw;
 

@@ -321,6 +321,21 @@ pub struct TerminalSliding {
 /// [`Error::InvalidParameter`] for `alpha` not in `(0, pi/2)` or `kappa = 0`
 /// (no terminal sliding state); [`Error::NoConvergence`] if Newton fails.
 pub fn terminal_sliding(params: &Params, grid: &GridOptions) -> Result<TerminalSliding> {
+    terminal_sliding_on(&WallLaw::Winkler, params, grid)
+}
+
+/// [`terminal_sliding`] on a wall of law `wall` ([`steady_forces_on`]). The
+/// continuation starts from Winkler's (ssh), (ssv) at small kappa, a good
+/// start for the local laws with a small relaxation time; a law far from
+/// Winkler's may end in [`Error::NoConvergence`].
+///
+/// # Errors
+/// As [`terminal_sliding`].
+pub fn terminal_sliding_on(
+    wall: &WallLaw,
+    params: &Params,
+    grid: &GridOptions,
+) -> Result<TerminalSliding> {
     let (sa, ca) = params.alpha().sin_cos();
     if !(sa > 0.0 && ca > 1e-12) {
         return Err(Error::InvalidParameter {
@@ -347,7 +362,7 @@ pub fn terminal_sliding(params: &Params, grid: &GridOptions) -> Result<TerminalS
     };
     let resid = |x: &[f64; 3], k: f64| -> Result<([f64; 3], SteadyForces)> {
         let (d, u, om) = (x[0].exp(), x[1].exp(), x[2]);
-        let f = steady_forces(d, u, om, k, eps, grid)?;
+        let f = steady_forces_on(wall, d, u, om, k, eps, grid)?;
         let scale = PI * (2.0 * eps).sqrt() * u / d.sqrt();
         Ok((
             [

@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::full;
-use crate::solve::{Output, StopReason};
+use crate::solve::{run, Output, StopReason};
 use proptest::prelude::*;
 
 /// Short end time for the full model so that the test stays quick.

@@ -11,6 +11,7 @@
 
 use crate::closed_form::{delta_inf, u_inf};
 use crate::error::Error;
+use crate::full::WallLaw;
 use crate::params::{Params, State};
 use crate::solve::{Block, ModelKind, Run, Shape, SingularKind, Stop, StopReason};
 use serde::{Deserialize, Serialize};
@@ -100,13 +101,19 @@ impl Default for ClassifyOptions {
 /// Is `s` within tolerance of the terminal steady sliding state? Only models
 /// with a compliant wall have one (the rigid wall has no Eq. (ssv)). For the
 /// asymptotic models it is `(U_inf, Delta_inf)` of Eqs. (ssv), (ssh); for the
-/// full model, its own terminal state ([`crate::full::terminal_sliding`] on
-/// the default grid), which differs from (ssh) by tens of per cent at
-/// kappa = 0.1.
-pub fn is_steady(s: &State, p: &Params, model: ModelKind, o: &ClassifyOptions) -> bool {
+/// full model, its own terminal state on its wall `wall`
+/// ([`crate::full::terminal_sliding_on`] on the default grid), which differs
+/// from (ssh) by tens of per cent at kappa = 0.1 on the Winkler wall.
+pub fn is_steady(
+    s: &State,
+    p: &Params,
+    model: ModelKind,
+    wall: &WallLaw,
+    o: &ClassifyOptions,
+) -> bool {
     let target = match model {
         ModelKind::Rigid => None,
-        ModelKind::Full => full_terminal(p),
+        ModelKind::Full => full_terminal(p, wall),
         _ => u_inf(p).zip(delta_inf(p)),
     };
     let Some((u, d)) = target else {
@@ -121,22 +128,22 @@ pub fn is_steady(s: &State, p: &Params, model: ModelKind, o: &ClassifyOptions) -
 /// remembered per thread for the last parameters asked (a sweep classifies
 /// many runs with the same parameters; one solve costs as much as several
 /// trajectories).
-fn full_terminal(p: &Params) -> Option<(f64, f64)> {
+fn full_terminal(p: &Params, wall: &WallLaw) -> Option<(f64, f64)> {
     use std::cell::RefCell;
-    type Memo = Option<(Params, Option<(f64, f64)>)>;
+    type Memo = Option<((Params, WallLaw), Option<(f64, f64)>)>;
     thread_local! {
         static LAST: RefCell<Memo> = const { RefCell::new(None) };
     }
     LAST.with(|m| {
         if let Some((q, t)) = *m.borrow() {
-            if q == *p {
+            if q == (*p, *wall) {
                 return t;
             }
         }
-        let t = crate::full::terminal_sliding(p, &crate::full::GridOptions::default())
+        let t = crate::full::terminal_sliding_on(wall, p, &crate::full::GridOptions::default())
             .ok()
             .map(|t| (t.x_dot, t.delta));
-        *m.borrow_mut() = Some((*p, t));
+        *m.borrow_mut() = Some(((*p, *wall), t));
         t
     })
 }
@@ -148,6 +155,7 @@ pub fn classify(
     shape: &Shape,
     p: &Params,
     model: ModelKind,
+    wall: &WallLaw,
     o: &ClassifyOptions,
 ) -> Outcome {
     match stop.reason {
@@ -159,7 +167,7 @@ pub fn classify(
         StopReason::LubricationLost { .. } => Outcome::LiftOff,
         StopReason::BlowUp { .. } => Outcome::BlowUp,
         StopReason::EndTime => {
-            if is_steady(&stop.state, p, model, o) {
+            if is_steady(&stop.state, p, model, wall, o) {
                 Outcome::SteadySliding
             } else if shape.reversal_t.is_some() {
                 Outcome::Reversal
@@ -223,14 +231,14 @@ pub fn csv_num(x: f64) -> String {
 
 impl Record {
     /// The record of a finished run.
-    pub fn from_run(r: &Run, model: ModelKind, o: &ClassifyOptions) -> Record {
+    pub fn from_run(r: &Run, model: ModelKind, wall: &WallLaw, o: &ClassifyOptions) -> Record {
         let t = &r.trajectory;
         let singular = match t.stop.reason {
             StopReason::Singularity { block, height, .. } => Some((block, height)),
             _ => None,
         };
         Record {
-            outcome: classify(&t.stop, &r.shape, &t.params, model, o),
+            outcome: classify(&t.stop, &r.shape, &t.params, model, wall, o),
             singular,
             t_stop: t.stop.t,
             state: Some(t.stop.state),
@@ -302,7 +310,7 @@ pub fn evaluate(base: &super::Base, o: &ClassifyOptions) -> (Record, String) {
 /// an error itself: solver failures become [`Outcome::SolverFailure`]).
 pub fn evaluate_record(base: &super::Base, o: &ClassifyOptions) -> (Record, Option<Error>) {
     match base.run() {
-        Ok(r) => (Record::from_run(&r, base.model, o), None),
+        Ok(r) => (Record::from_run(&r, base.model, &base.full.wall, o), None),
         Err(e) => (Record::from_error(&e), Some(e)),
     }
 }
@@ -340,7 +348,16 @@ mod tests {
             height: 0.62,
             kind,
         };
-        let c = |r| classify(&stop(r, s), &sh, &p, ModelKind::Asymptotic, &o);
+        let c = |r| {
+            classify(
+                &stop(r, s),
+                &sh,
+                &p,
+                ModelKind::Asymptotic,
+                &WallLaw::Winkler,
+                &o,
+            )
+        };
         assert_eq!(c(sing(SingularKind::Crash)), Outcome::SingularCrash);
         assert_eq!(
             c(sing(SingularKind::WhileSliding)),
@@ -364,6 +381,7 @@ mod tests {
                 &rev,
                 &p,
                 ModelKind::Asymptotic,
+                &WallLaw::Winkler,
                 &o
             ),
             Outcome::SingularCrash
@@ -375,6 +393,7 @@ mod tests {
                 &rev,
                 &p,
                 ModelKind::Asymptotic,
+                &WallLaw::Winkler,
                 &o
             ),
             Outcome::Reversal
@@ -400,6 +419,7 @@ mod tests {
                 &Shape::default(),
                 &p,
                 ModelKind::OrderReduced,
+                &WallLaw::Winkler,
                 &o,
             )
         };
@@ -420,6 +440,7 @@ mod tests {
                 &Shape::default(),
                 &p,
                 ModelKind::Rigid,
+                &WallLaw::Winkler,
                 &o
             ),
             Outcome::StillRunning

@@ -11,7 +11,7 @@
 use super::classify::{evaluate_record, ClassifyOptions, RECORD_COLUMNS};
 use super::table::{header, ResultFields, Row};
 use super::{Sample, Sweep, Values};
-use crate::full::InitialPressure;
+use crate::full::{InitialPressure, WallLaw};
 use crate::solve::{Method, ModelKind};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -68,6 +68,13 @@ pub struct FullDefinition {
     pub half_width: f64,
     /// Initial pressure (`Zero`, `QuasiStatic`).
     pub initial_pressure: String,
+    /// The wall law, when it is not Winkler's (absent for Winkler, so that
+    /// definitions written before wall laws keep their hash).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall: Option<WallLaw>,
+    /// The full model's own relative tolerance, when one was given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
 }
 
 /// One grid axis of a definition.
@@ -153,6 +160,8 @@ impl Definition {
                 n_grid: b.full.n_grid,
                 half_width: b.full.half_width,
                 initial_pressure: pressure_name(b.full.initial_pressure).into(),
+                wall: (b.full.wall != WallLaw::Winkler).then_some(b.full.wall),
+                rtol: b.full.rtol,
             }),
             axes: sweep
                 .grid()
@@ -258,5 +267,41 @@ impl SweepSpec {
             Err(e) => ResultFields::new(&super::Record::from_error(&e), Some(&e)),
         };
         Row { axes, fields }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::SweepConfig;
+
+    /// Two full-model sweeps that differ only in the wall law are different
+    /// sweeps (a resume never mixes their rows); a Winkler definition is
+    /// written without the new keys, so that its hash is the one it had
+    /// before wall laws existed.
+    #[test]
+    fn the_wall_law_is_part_of_the_definition() {
+        let spec = |wall: WallLaw| {
+            let mut base = crate::sweep::plan::tests::fig5_base().with_model(ModelKind::Full);
+            base.full.wall = wall;
+            SweepConfig::<toml::Table>::from_toml("[axes]\nx_dot0 = { linspace = [0.0, 1.0, 3] }\n")
+                .unwrap()
+                .build(base)
+                .unwrap()
+        };
+        let (w, kv) = (
+            spec(WallLaw::Winkler),
+            spec(WallLaw::KelvinVoigt { tau: 0.1 }),
+        );
+        assert_ne!(w.hash, kv.hash);
+        let text = serde_json::to_string(&w.definition).unwrap();
+        assert!(
+            !text.contains("wall") && !text.contains("\"rtol\":null"),
+            "{text}"
+        );
+        let back: Definition =
+            serde_json::from_str(&serde_json::to_string(&kv.definition).unwrap()).unwrap();
+        assert_eq!(back, kv.definition);
+        assert_eq!(back.hash(), kv.hash);
     }
 }
