@@ -148,6 +148,76 @@ impl Model for Asymptotic {
     fn singular_heights(&self) -> Vec<SingularHeight> {
         crate::closed_form::singular_heights(&self.params)
     }
+    fn has_jacobian(&self) -> bool {
+        true
+    }
+    /// The derivatives of the closed-form accelerations of Eq. (tdirect)
+    /// (see [`Asymptotic`]) with respect to `Delta`, `Delta'`, `X_G'` and
+    /// `Theta'`, term by term; the accelerations do not depend on `X_G` and
+    /// `Theta`.
+    fn jacobian(&self, y: &[f64; 6]) -> [[f64; 6]; 6] {
+        let c = &self.c;
+        let (d, dd, xd, td) = (y[0], y[3], y[4], y[5]);
+        let sq = d.sqrt();
+        let inv_d = 1.0 / d;
+        let inv_sq = inv_d * sq; // D^(-1/2)
+        let d_m15 = inv_d * inv_sq;
+        let d_m25 = d_m15 * inv_d;
+        let d_m35 = d_m25 * inv_d;
+        let d_m45 = d_m35 * inv_d;
+        let slip = td - xd;
+        let ([f_z, f_x, f_t], mz, a) = self.terms(y);
+        // d f / d(Delta, Delta', X_G', Theta').
+        let bx = c.cross * xd - td;
+        let bt = c.cross * td - xd;
+        let fz = [
+            1.5 * c.xi * dd * d_m25
+                + c.kz * (4.5 * c.squeeze * dd * dd * inv_d - 3.5 * slip * slip) * d_m45,
+            -c.xi * d_m15 - 2.0 * c.kz * c.squeeze * dd * inv_d * d_m35,
+            -2.0 * c.kz * slip * d_m35,
+            2.0 * c.kz * slip * d_m35,
+        ];
+        let fx = [
+            0.5 * c.damp_x * xd * d_m15 + 3.5 * c.kx * dd * bx * d_m45,
+            -c.kx * bx * d_m35,
+            -c.damp_x * inv_sq - c.kx * dd * c.cross * d_m35,
+            c.kx * dd * d_m35,
+        ];
+        let ft = [
+            0.5 * c.damp_t * td * d_m15 + 3.5 * c.kt * dd * bt * d_m45,
+            -c.kt * bt * d_m35,
+            c.kt * dd * d_m35,
+            -c.damp_t * inv_sq - c.kt * dd * c.cross * d_m35,
+        ];
+        // m_z' = 3.5 (1 - m_z)/D, a' = -2.5 a/D.
+        let inv_mz = 1.0 / mz;
+        let az = f_z * inv_mz;
+        let dmz = 3.5 * (1.0 - mz) * inv_d;
+        let da = -2.5 * a * inv_d;
+        let q = 1.0 / (1.0 - 3.0 * a);
+        let ax = ((1.0 - 2.0 * a) * f_x - a * f_t) * q;
+        let at = ((1.0 - a) * f_t - 2.0 * a * f_x) * q;
+        let mut jz = [0.0; 4];
+        let mut jx = [0.0; 4];
+        let mut jt = [0.0; 4];
+        for k in 0..4 {
+            jz[k] = fz[k] * inv_mz;
+            jx[k] = ((1.0 - 2.0 * a) * fx[k] - a * ft[k]) * q;
+            jt[k] = ((1.0 - a) * ft[k] - 2.0 * a * fx[k]) * q;
+        }
+        jz[0] -= az * dmz * inv_mz;
+        jx[0] += (da * (-2.0 * f_x - f_t) + 3.0 * da * ax) * q;
+        jt[0] += (da * (-f_t - 2.0 * f_x) + 3.0 * da * at) * q;
+        let row = |j: [f64; 4]| [j[0], 0.0, 0.0, j[1], j[2], j[3]];
+        [
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            row(jz),
+            row(jx),
+            row(jt),
+        ]
+    }
 }
 
 #[cfg(test)]
@@ -166,6 +236,63 @@ mod tests {
         assert!((mz * acc[0] - f[0]).abs() < 1e-13);
         assert!(((1.0 - a) * acc[1] + a * acc[2] - f[1]).abs() < 1e-13);
         assert!((2.0 * a * acc[1] + (1.0 - 2.0 * a) * acc[2] - f[2]).abs() < 1e-13);
+    }
+
+    /// The closed-form Jacobian agrees with central differences of the
+    /// state derivative to 1e-6 relative, entry by entry, over random states
+    /// and parameters (away from det M = 0).
+    #[test]
+    fn jacobian_matches_central_differences_on_random_states() {
+        // A small deterministic generator (xorshift), uniform in [0, 1).
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut u = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut checked = 0;
+        for _ in 0..200 {
+            let p = Params::new(1.5 * u(), 0.1 + 3.0 * u(), 0.3 * u(), 0.05 + 0.2 * u()).unwrap();
+            let m = Asymptotic::new(p);
+            let y = [
+                0.3 + 2.0 * u(),
+                u(),
+                u(),
+                4.0 * u() - 2.0,
+                4.0 * u() - 2.0,
+                4.0 * u() - 2.0,
+            ];
+            // Stay away from det M = 0, where the entries diverge.
+            if m.m_z(y[0]).abs() < 0.05 || (1.0 - 3.0 * m.a(y[0])).abs() < 0.05 {
+                continue;
+            }
+            assert!(m.has_jacobian());
+            crate::model::assert_jacobian_matches_central_differences(&m, &y);
+            checked += 1;
+        }
+        assert!(checked > 100, "{checked} states checked");
+    }
+
+    /// The default (forward-difference) Jacobian of the trait agrees with the
+    /// closed form to the accuracy of forward differences (~1e-7 relative).
+    #[test]
+    fn default_finite_difference_jacobian_agrees_with_closed_form() {
+        let p = Params::new(0.3, 2.0, 0.07, 0.2).unwrap();
+        let m = Asymptotic::new(p);
+        let y = [0.9, 0.0, 0.0, -0.3, 1.7, 0.4];
+        let fd = crate::model::finite_difference_jacobian(|y, dy| m.derivative(y, dy), &y);
+        let jac = m.jacobian(&y);
+        for i in 0..6 {
+            for j in 0..6 {
+                assert!(
+                    (jac[i][j] - fd[i][j]).abs() <= 1e-6 * jac[i][j].abs().max(1.0),
+                    "J[{i}][{j}] = {} vs {}",
+                    jac[i][j],
+                    fd[i][j]
+                );
+            }
+        }
     }
 
     /// Term by term against the paper's (tdirect) written with accelerations on

@@ -54,6 +54,20 @@ pub trait Model: Send + Sync {
         let _ = state;
         Diagnostics::None
     }
+    /// Whether [`Model::jacobian`] is in closed form. When it is not, the
+    /// stiff integrator differences the right-hand side itself, with the
+    /// domain checks of the run driver (default `false`).
+    fn has_jacobian(&self) -> bool {
+        false
+    }
+    /// Jacobian `d(dy/dT)/dy` of [`Model::derivative`] at `y`, row `i`
+    /// holding the derivatives of component `i`. The default is forward
+    /// differences of [`Model::derivative`] (no domain checks); models that
+    /// override it in closed form also return `true` from
+    /// [`Model::has_jacobian`].
+    fn jacobian(&self, y: &[f64; 6]) -> [[f64; 6]; 6] {
+        finite_difference_jacobian(|y, dy| self.derivative(y, dy), y)
+    }
     /// Full state derivative `dy/dT`.
     fn derivative(&self, y: &[f64; 6], dy: &mut [f64; 6]) {
         let a = self.accelerations(y);
@@ -80,4 +94,69 @@ pub(crate) fn rigid_forcing(p: &Params, trig: (f64, f64), y: &[f64; 6]) -> [f64;
         -(g.sliding_drag * eps * xi) * xd / sqrt_d + (eps / 2.0).sqrt() * sin_a,
         -(g.spin_drag * eps * xi) * td / sqrt_d,
     ]
+}
+
+/// Forward-difference Jacobian of `f` at `y` (steps `sqrt(eps max(1e-5, |y_j|))`,
+/// as RADAU5 takes them), row `i` holding the derivatives of component `i`.
+pub fn finite_difference_jacobian(
+    f: impl Fn(&[f64; 6], &mut [f64; 6]),
+    y: &[f64; 6],
+) -> [[f64; 6]; 6] {
+    let mut f0 = [0.0; 6];
+    f(y, &mut f0);
+    let mut jac = [[0.0; 6]; 6];
+    let mut yp = *y;
+    let mut fp = [0.0; 6];
+    for j in 0..6 {
+        let d = (f64::EPSILON * 1e-5f64.max(y[j].abs())).sqrt();
+        yp[j] = y[j] + d;
+        f(&yp, &mut fp);
+        let dj = yp[j] - y[j];
+        for (i, row) in jac.iter_mut().enumerate() {
+            row[j] = (fp[i] - f0[i]) / dj;
+        }
+        yp[j] = y[j];
+    }
+    jac
+}
+
+/// Test helper: `m.jacobian(y)` against central differences of
+/// `m.derivative` to 1e-6 relative, entry by entry. Steps `1e-5 max(|y_j|,
+/// 1e-3)`: truncation ~1e-10 relative (none for the velocities, on which the
+/// accelerations depend at most quadratically); an entry that cancels to near
+/// zero is allowed a hundred times the differences' round-off,
+/// `100 eps max|f| / h`.
+#[cfg(test)]
+pub(crate) fn assert_jacobian_matches_central_differences(m: &dyn Model, y: &[f64; 6]) {
+    assert!(m.has_jacobian());
+    let jac = m.jacobian(y);
+    let mut fd = [[0.0; 6]; 6];
+    for j in 0..6 {
+        let h = 1e-5 * y[j].abs().max(1e-3);
+        let (mut yp, mut ym) = (*y, *y);
+        yp[j] += h;
+        ym[j] -= h;
+        let (mut fp, mut fm) = ([0.0; 6], [0.0; 6]);
+        m.derivative(&yp, &mut fp);
+        m.derivative(&ym, &mut fm);
+        for (i, row) in fd.iter_mut().enumerate() {
+            row[j] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    let mut f = [0.0; 6];
+    m.derivative(y, &mut f);
+    let f_max = f.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    for i in 0..6 {
+        for j in 0..6 {
+            let h = 1e-5 * y[j].abs().max(1e-3);
+            let tol = 1e-6 * fd[i][j].abs() + 100.0 * f64::EPSILON * f_max / h;
+            assert!(
+                (jac[i][j] - fd[i][j]).abs() <= tol,
+                "J[{i}][{j}] = {} vs {} at {y:?}, {:?}",
+                jac[i][j],
+                fd[i][j],
+                m.params()
+            );
+        }
+    }
 }

@@ -22,6 +22,13 @@ pub trait OdeRhs<const N: usize> {
     /// Evaluate `dy = f(t, y)`. Return `false` if `y` lies outside the domain
     /// of the model (the step is then rejected and shortened).
     fn eval(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]) -> bool;
+    /// Write the Jacobian `df/dy` at `(t, y)` (row `i`: derivatives of
+    /// `f_i`) into `jac` and return `true`, or return `false` (the default)
+    /// to let a stiff integrator difference [`OdeRhs::eval`] itself.
+    fn jacobian(&mut self, t: f64, y: &[f64; N], jac: &mut [[f64; N]; N]) -> bool {
+        let _ = (t, y, jac);
+        false
+    }
 }
 
 impl<const N: usize, F: FnMut(f64, &[f64; N], &mut [f64; N]) -> bool> OdeRhs<N> for F {

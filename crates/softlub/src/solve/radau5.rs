@@ -7,9 +7,10 @@
 //!   `N x N` system `(gamma/h I - J)` and one complex one
 //!   (`((alpha + i beta)/h I - J)`), both factored by a small partial-pivoting
 //!   LU (written here, no allocation).
-//! - Jacobian `J` by forward differences of the right-hand side, reused over
-//!   steps while the Newton iteration contracts fast (`theta <= 0.001`), as
-//!   RADAU5 does.
+//! - Jacobian `J` from [`OdeRhs::jacobian`] when the problem has one in
+//!   closed form, else by forward differences of the right-hand side; reused
+//!   over steps while the Newton iteration contracts fast (`theta <= 0.001`),
+//!   as RADAU5 does.
 //! - Error estimate of the embedded order-3 formula filtered by
 //!   `(I - h gamma0 J)^-1` (a second filter with a fresh evaluation after a
 //!   rejection), Gustafsson's predictive step-size controller.
@@ -451,10 +452,19 @@ impl<const N: usize> Radau5<N> {
         }
     }
 
-    /// Forward-difference Jacobian at `(t, y)`; a perturbation refused by the
+    /// Jacobian at `(t, y)`: the problem's own ([`OdeRhs::jacobian`]) if it
+    /// has one, else forward differences; a perturbation refused by the
     /// right-hand side is tried in the opposite direction, then smaller.
     fn compute_jac(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized)) {
         self.counters.jac_evals += 1;
+        self.jac_current = true;
+        self.need_jac = false;
+        self.lu_h = None;
+        if rhs.jacobian(self.t, &self.y, &mut self.jac)
+            && self.jac.iter().flatten().all(|v| v.is_finite())
+        {
+            return;
+        }
         let mut yp = self.y;
         let mut fp = [0.0; N];
         for j in 0..N {
@@ -725,7 +735,7 @@ impl<const N: usize> Radau5<N> {
             // Step-size proposal (8.25), with the Newton iteration count.
             let nit = NIT as f64;
             let fac = SAFE.min(SAFE * (1.0 + 2.0 * nit) / (newt as f64 + 2.0 * nit));
-            let mut quot = FACR.max(FACL.min(err.powf(0.25) / fac));
+            let mut quot = FACR.max(FACL.min(err.sqrt().sqrt() / fac));
             let mut h_new = h_try / quot;
             if err < 1.0 {
                 let y_new: [f64; N] = std::array::from_fn(|i| self.y[i] + z[2][i]);
@@ -739,7 +749,7 @@ impl<const N: usize> Radau5<N> {
                 // Gustafsson's predictive controller.
                 if !self.first {
                     let facgus =
-                        (self.h_acc / h_try) * (err * err / self.err_acc).powf(0.25) / SAFE;
+                        (self.h_acc / h_try) * (err * err / self.err_acc).sqrt().sqrt() / SAFE;
                     let facgus = FACR.max(FACL.min(facgus));
                     quot = quot.max(facgus);
                     h_new = h_try / quot;

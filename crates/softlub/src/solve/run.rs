@@ -195,15 +195,7 @@ pub fn run<M: Model + ?Sized>(
         .filter(|(_, side)| *side < 0.0)
         .map(|(s, _)| s.height)
         .fold(f64::INFINITY, f64::min);
-    let mut rhs = |_t: f64, y: &[f64; 6], dy: &mut [f64; 6]| {
-        let d = y[0];
-        // Written so that NaN is refused too.
-        if !(d > lo && d < hi) {
-            return false;
-        }
-        model.derivative(y, dy);
-        true
-    };
+    let mut rhs = ModelRhs { model, lo, hi };
     let mut ode = AutoStepper::new(opts.method, &mut rhs, 0.0, y0, opts.rtol, opts.atol).map_err(
         |e| match e {
             // Name the inputs that make the forces non-finite at the start.
@@ -247,7 +239,14 @@ pub fn run<M: Model + ?Sized>(
                 State::from_array(ode.y()),
             ));
         }
-        let h_max = approach_limit(&sides, floor, ode.y(), ode.f(), approach_fraction);
+        // RADAU5's simplified Newton iteration tolerates a longer approach
+        // step than DOP853's error control does at tight tolerances.
+        let fraction = if ode.is_implicit() {
+            approach_fraction.max(IMPLICIT_APPROACH_FRACTION)
+        } else {
+            approach_fraction
+        };
+        let h_max = approach_limit(&sides, floor, ode.y(), ode.f(), fraction);
         if let Err(e) = ode.step(&mut rhs, opts.t_end, h_max) {
             // A step-size collapse next to a singular height or the floor is
             // that event: either reached to round-off, or a finite-time
@@ -369,6 +368,49 @@ fn blow_up_stop(t: f64, y: &[f64; 6]) -> Stop {
             speed: y[3].abs().max(y[4].abs()).max(y[5].abs()),
         },
         state: State::from_array(y),
+    }
+}
+
+/// The approach fraction (see [`approach_limit`]) once RADAU5 integrates:
+/// at least 0.3. Into a capture (Fig. 5 fast, Fig. 7, the stiffness growing
+/// like `1/m_z`) the simplified Newton iteration, whose Jacobian is that of
+/// the step's start, starts to diverge or to converge too slowly above 0.3-0.35;
+/// below it the explicit method's fractions (0.2 at rtol 1e-8, 0.1 at
+/// 1e-10) cost 15 % and 12 % more right-hand sides on Fig. 5 fast.
+const IMPLICIT_APPROACH_FRACTION: f64 = 0.3;
+
+/// A model's state derivative as the integrators see it: states whose gap
+/// lies outside the admissible interval `(lo, hi)` are refused, and the
+/// model's closed-form Jacobian is offered when it has one.
+struct ModelRhs<'a, M: ?Sized> {
+    model: &'a M,
+    lo: f64,
+    hi: f64,
+}
+
+impl<M: Model + ?Sized> ModelRhs<'_, M> {
+    #[inline]
+    fn admissible(&self, y: &[f64; 6]) -> bool {
+        // Written so that NaN is refused too.
+        y[0] > self.lo && y[0] < self.hi
+    }
+}
+
+impl<M: Model + ?Sized> super::dop853::OdeRhs<6> for ModelRhs<'_, M> {
+    #[inline]
+    fn eval(&mut self, _t: f64, y: &[f64; 6], dy: &mut [f64; 6]) -> bool {
+        if !self.admissible(y) {
+            return false;
+        }
+        self.model.derivative(y, dy);
+        true
+    }
+    fn jacobian(&mut self, _t: f64, y: &[f64; 6], jac: &mut [[f64; 6]; 6]) -> bool {
+        if !self.model.has_jacobian() || !self.admissible(y) {
+            return false;
+        }
+        *jac = self.model.jacobian(y);
+        true
     }
 }
 
