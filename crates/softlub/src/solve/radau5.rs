@@ -198,12 +198,19 @@ struct Lu<T, const N: usize> {
 impl<T: Scalar, const N: usize> Lu<T, N> {
     /// Factor `a`; `None` if it is singular to working precision (a zero or
     /// non-finite pivot).
-    fn factor(mut a: [[T; N]; N]) -> Option<Self> {
+    #[cfg(test)]
+    fn factor(a: [[T; N]; N]) -> Option<Self> {
+        Self::factor_leading(a, N)
+    }
+
+    /// Factor the leading `n x n` block of `a` (`n <= N`; the rest is
+    /// ignored); `None` if it is singular to working precision.
+    fn factor_leading(mut a: [[T; N]; N], n: usize) -> Option<Self> {
         let mut piv = [0; N];
-        for k in 0..N {
+        for k in 0..n {
             let mut p = k;
             let mut best = a[k][k].magnitude();
-            for (i, row) in a.iter().enumerate().skip(k + 1) {
+            for (i, row) in a.iter().enumerate().take(n).skip(k + 1) {
                 let m = row[k].magnitude();
                 if m > best {
                     best = m;
@@ -216,11 +223,11 @@ impl<T: Scalar, const N: usize> Lu<T, N> {
             piv[k] = p;
             a.swap(k, p);
             let pivot = a[k][k];
-            for i in k + 1..N {
+            for i in k + 1..n {
                 let l = a[i][k] / pivot;
                 a[i][k] = l;
                 if l.magnitude() != 0.0 {
-                    for j in k + 1..N {
+                    for j in k + 1..n {
                         let u = a[k][j];
                         a[i][j] = a[i][j] - l * u;
                     }
@@ -230,26 +237,120 @@ impl<T: Scalar, const N: usize> Lu<T, N> {
         Some(Self { a, piv })
     }
 
-    /// Solve `A x = b` in place.
-    fn solve(&self, b: &mut [T; N]) {
-        for k in 0..N {
+    /// Solve `A x = b` in place for the leading `n` components.
+    fn solve_leading(&self, b: &mut [T; N], n: usize) {
+        for k in 0..n {
             b.swap(k, self.piv[k]);
         }
-        for i in 0..N {
+        for i in 0..n {
             let mut s = b[i];
             for j in 0..i {
                 s = s - self.a[i][j] * b[j];
             }
             b[i] = s;
         }
-        for i in (0..N).rev() {
+        for i in (0..n).rev() {
             let mut s = b[i];
-            for j in i + 1..N {
+            for j in i + 1..n {
                 s = s - self.a[i][j] * b[j];
             }
             b[i] = s / self.a[i][i];
         }
     }
+
+    /// Solve `A x = b` in place.
+    #[cfg(test)]
+    fn solve(&self, b: &mut [T; N]) {
+        self.solve_leading(b, N)
+    }
+}
+
+/// Factors of an iteration matrix `E = c I - J` (`c = gamma/h`, or
+/// `(alpha + i beta)/h` for the complex system).
+///
+/// When the Jacobian has the structure of a second-order system written in
+/// first-order form, `y = (q, v)` with `q' = v` (`J = [[0, I], [J_q, J_v]]`,
+/// halves of size `m = N/2`), eliminating the first half leaves the Schur
+/// complement `S = c I - J_v - J_q / c` of size `m`: `S x_v = b_v + (J_q/c)
+/// b_q`, `x_q = (b_q + x_v)/c`. Its LU costs an eighth of the full one. The
+/// pivot block `c I` is the matrix's own diagonal, so no growth beyond `|S|`.
+#[derive(Debug, Clone, Copy)]
+enum IterLu<T, const N: usize> {
+    /// LU of the whole `E`.
+    Full(Lu<T, N>),
+    /// LU of `S` in the leading `m x m` block, `J_q / c` and `1/c`.
+    SecondOrder {
+        lu: Lu<T, N>,
+        jq_c: [[T; N]; N],
+        inv_c: T,
+    },
+}
+
+impl<T: Scalar, const N: usize> IterLu<T, N> {
+    /// Factor `c I - jac`, by the Schur complement when `second_order`.
+    fn factor(
+        jac: &[[f64; N]; N],
+        c: T,
+        one: impl Fn(f64) -> T,
+        second_order: bool,
+    ) -> Option<Self> {
+        if second_order {
+            let m = N / 2;
+            let inv_c = one(1.0) / c;
+            let mut s = [[T::ZERO; N]; N];
+            let mut jq_c = [[T::ZERO; N]; N];
+            for i in 0..m {
+                for j in 0..m {
+                    jq_c[i][j] = one(jac[m + i][j]) * inv_c;
+                    s[i][j] = -one(jac[m + i][m + j]) - jq_c[i][j];
+                }
+                s[i][i] = s[i][i] + c;
+            }
+            let lu = Lu::factor_leading(s, m)?;
+            Some(Self::SecondOrder { lu, jq_c, inv_c })
+        } else {
+            let mut e = [[T::ZERO; N]; N];
+            for i in 0..N {
+                for j in 0..N {
+                    e[i][j] = -one(jac[i][j]);
+                }
+                e[i][i] = e[i][i] + c;
+            }
+            Lu::factor_leading(e, N).map(Self::Full)
+        }
+    }
+
+    /// Solve `E x = b` in place.
+    fn solve(&self, b: &mut [T; N]) {
+        match self {
+            Self::Full(lu) => lu.solve_leading(b, N),
+            Self::SecondOrder { lu, jq_c, inv_c } => {
+                let m = N / 2;
+                let mut r = [T::ZERO; N];
+                for i in 0..m {
+                    let mut acc = b[m + i];
+                    for j in 0..m {
+                        acc = acc + jq_c[i][j] * b[j];
+                    }
+                    r[i] = acc;
+                }
+                lu.solve_leading(&mut r, m);
+                for i in 0..m {
+                    b[i] = (b[i] + r[i]) * *inv_c;
+                    b[m + i] = r[i];
+                }
+            }
+        }
+    }
+}
+
+/// Whether `jac` is exactly `[[0, I], [*, *]]` (a second-order system in
+/// first-order form; finite differences of `q' = v` give it exactly too).
+fn is_second_order<const N: usize>(jac: &[[f64; N]; N]) -> bool {
+    let m = N / 2;
+    N % 2 == 0
+        && N > 0
+        && (0..m).all(|i| (0..N).all(|j| jac[i][j] == if j == m + i { 1.0 } else { 0.0 }))
 }
 
 // ---------------------------------------------------------------------------
@@ -290,8 +391,10 @@ pub struct Radau5<const N: usize> {
     jac_current: bool,
     /// A new Jacobian is wanted before the next attempt.
     need_jac: bool,
-    lu_real: Option<Lu<f64, N>>,
-    lu_cplx: Option<Lu<Cx, N>>,
+    lu_real: Option<IterLu<f64, N>>,
+    lu_cplx: Option<IterLu<Cx, N>>,
+    /// The Jacobian has the second-order structure (see [`IterLu`]).
+    second_order: bool,
     /// Step size the LU factors were built for (`None`: invalid).
     lu_h: Option<f64>,
     /// Newton contraction of the last iteration.
@@ -361,6 +464,7 @@ impl<const N: usize> Radau5<N> {
             need_jac: true,
             lu_real: None,
             lu_cplx: None,
+            second_order: false,
             lu_h: None,
             theta: THET,
             faccon: 1.0,
@@ -463,6 +567,7 @@ impl<const N: usize> Radau5<N> {
         if rhs.jacobian(self.t, &self.y, &mut self.jac)
             && self.jac.iter().flatten().all(|v| v.is_finite())
         {
+            self.second_order = is_second_order(&self.jac);
             return;
         }
         let mut yp = self.y;
@@ -496,6 +601,7 @@ impl<const N: usize> Radau5<N> {
             }
             yp[j] = ysafe;
         }
+        self.second_order = is_second_order(&self.jac);
         self.jac_current = true;
         self.need_jac = false;
         self.lu_h = None;
@@ -503,24 +609,13 @@ impl<const N: usize> Radau5<N> {
 
     /// Factor `E1 = gamma/h I - J` and `E2 = (alpha + i beta)/h I - J`.
     fn decompose(&mut self, h: f64) -> bool {
-        let fac1 = U1 / h;
-        let (alphn, betan) = (ALPH / h, BETA / h);
-        let mut e1 = [[0.0; N]; N];
-        let mut e2 = [[Cx::ZERO; N]; N];
-        for i in 0..N {
-            for j in 0..N {
-                e1[i][j] = -self.jac[i][j];
-                e2[i][j] = Cx {
-                    re: -self.jac[i][j],
-                    im: 0.0,
-                };
-            }
-            e1[i][i] += fac1;
-            e2[i][i].re += alphn;
-            e2[i][i].im += betan;
-        }
-        self.lu_real = Lu::factor(e1);
-        self.lu_cplx = Lu::factor(e2);
+        let so = self.second_order;
+        self.lu_real = IterLu::factor(&self.jac, U1 / h, |x| x, so);
+        let c = Cx {
+            re: ALPH / h,
+            im: BETA / h,
+        };
+        self.lu_cplx = IterLu::factor(&self.jac, c, |x| Cx { re: x, im: 0.0 }, so);
         if self.lu_real.is_some() && self.lu_cplx.is_some() {
             self.lu_h = Some(h);
             true
@@ -532,7 +627,7 @@ impl<const N: usize> Radau5<N> {
 
     /// Simplified Newton iteration for the stage increments of a step `h`.
     fn newton(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized), h: f64) -> Newton<N> {
-        let (Some(lu1), Some(lu2)) = (self.lu_real, self.lu_cplx) else {
+        let (Some(lu1), Some(lu2)) = (self.lu_real.as_ref(), self.lu_cplx.as_ref()) else {
             return Newton::Diverged;
         };
         let fac1 = U1 / h;
@@ -654,7 +749,7 @@ impl<const N: usize> Radau5<N> {
         z: &[[f64; N]; 3],
         reject: bool,
     ) -> f64 {
-        let Some(lu1) = self.lu_real else {
+        let Some(lu1) = self.lu_real.as_ref() else {
             return f64::INFINITY;
         };
         let scal = self.scal();
@@ -916,6 +1011,68 @@ mod tests {
             assert!((bc[i] - xc[i]).magnitude() < 1e-14, "{bc:?}");
         }
         assert!(Lu::factor([[1.0, 2.0], [2.0, 4.0]]).is_none());
+    }
+
+    /// The Schur-complement factors of a second-order Jacobian solve `(c I -
+    /// J) x = b` to round-off, for a real and a complex `c` and steps from
+    /// stiff (`|c|` small against `J`) to non-stiff (`|c|` large); the
+    /// structure is detected, and not on a matrix that lacks it.
+    #[test]
+    fn second_order_schur_complement_solves_the_iteration_systems() {
+        let jac = [
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            [-3.0e4, 0.0, 0.5, -2.0e3, 1.5, -0.7],
+            [12.0, 0.0, 0.0, 0.3, -40.0, 2.0],
+            [-5.0, 0.0, 0.0, -0.1, 4.0, -80.0],
+        ];
+        assert!(is_second_order(&jac));
+        let mut broken = jac;
+        broken[1][4] = 1.0 + 1e-15;
+        assert!(!is_second_order(&broken));
+        let x: [f64; 6] = [1.0, -2.0, 0.5, 3.0, -0.25, 7.0];
+        for h in [1e-6, 1e-3, 1.0, 100.0] {
+            let c = U1 / h;
+            let lu = IterLu::factor(&jac, c, |v| v, true).unwrap();
+            assert!(matches!(lu, IterLu::SecondOrder { .. }));
+            let mut b: [f64; 6] =
+                std::array::from_fn(|i| c * x[i] - (0..6).map(|j| jac[i][j] * x[j]).sum::<f64>());
+            let b_norm = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            lu.solve(&mut b);
+            for i in 0..6 {
+                assert!(
+                    (b[i] - x[i]).abs() < 1e-12 * b_norm.max(1.0),
+                    "h {h}: {b:?}"
+                );
+            }
+            let cc = Cx {
+                re: ALPH / h,
+                im: BETA / h,
+            };
+            let one = |v| Cx { re: v, im: 0.0 };
+            let xc: [Cx; 6] = std::array::from_fn(|i| Cx {
+                re: x[i],
+                im: 0.5 - x[i],
+            });
+            let mut bc: [Cx; 6] =
+                std::array::from_fn(|i| (0..6).fold(cc * xc[i], |s, j| s - one(jac[i][j]) * xc[j]));
+            let bc_norm = bc.iter().fold(0.0f64, |s, v| s.max(v.magnitude()));
+            let full = IterLu::factor(&jac, cc, one, false).unwrap();
+            let mut bf = bc;
+            IterLu::factor(&jac, cc, one, true).unwrap().solve(&mut bc);
+            full.solve(&mut bf);
+            for i in 0..6 {
+                assert!(
+                    (bc[i] - xc[i]).magnitude() < 1e-12 * bc_norm.max(1.0),
+                    "h {h}: {bc:?}"
+                );
+                assert!(
+                    (bf[i] - xc[i]).magnitude() < 1e-12 * bc_norm.max(1.0),
+                    "h {h}: {bf:?}"
+                );
+            }
+        }
     }
 
     /// Van der Pol with mu = 1000 in Liénard-scaled time (Hairer & Wanner II,
