@@ -200,13 +200,15 @@ impl<T: Scalar, const N: usize> Lu<T, N> {
     /// non-finite pivot).
     #[cfg(test)]
     fn factor(a: [[T; N]; N]) -> Option<Self> {
-        Self::factor_leading(a, N)
+        let mut lu = Self { a, piv: [0; N] };
+        lu.factor_in_place(N).then_some(lu)
     }
 
-    /// Factor the leading `n x n` block of `a` (`n <= N`; the rest is
-    /// ignored); `None` if it is singular to working precision.
-    fn factor_leading(mut a: [[T; N]; N], n: usize) -> Option<Self> {
-        let mut piv = [0; N];
+    /// Factor the leading `n x n` block of the matrix held in `self.a`
+    /// (`n <= N`; the rest is ignored) in place; `false` if it is singular to
+    /// working precision.
+    fn factor_in_place(&mut self, n: usize) -> bool {
+        let a = &mut self.a;
         for k in 0..n {
             let mut p = k;
             let mut best = a[k][k].magnitude();
@@ -218,9 +220,9 @@ impl<T: Scalar, const N: usize> Lu<T, N> {
                 }
             }
             if best == 0.0 || !best.is_finite() {
-                return None;
+                return false;
             }
-            piv[k] = p;
+            self.piv[k] = p;
             a.swap(k, p);
             let pivot = a[k][k];
             for i in k + 1..n {
@@ -234,7 +236,7 @@ impl<T: Scalar, const N: usize> Lu<T, N> {
                 }
             }
         }
-        Some(Self { a, piv })
+        true
     }
 
     /// Solve `A x = b` in place for the leading `n` components.
@@ -275,71 +277,95 @@ impl<T: Scalar, const N: usize> Lu<T, N> {
 /// b_q`, `x_q = (b_q + x_v)/c`. Its LU costs an eighth of the full one. The
 /// pivot block `c I` is the matrix's own diagonal, so no growth beyond `|S|`.
 #[derive(Debug, Clone, Copy)]
-enum IterLu<T, const N: usize> {
-    /// LU of the whole `E`.
-    Full(Lu<T, N>),
-    /// LU of `S` in the leading `m x m` block, `J_q / c` and `1/c`.
-    SecondOrder {
-        lu: Lu<T, N>,
-        jq_c: [[T; N]; N],
-        inv_c: T,
-    },
+struct IterLu<T, const N: usize> {
+    /// LU of `E`, or of `S` in the leading `m x m` block.
+    lu: Lu<T, N>,
+    /// `J_q / c` (second-order structure only).
+    jq_c: [[T; N]; N],
+    /// `1 / c`.
+    inv_c: T,
+    /// Factored through the Schur complement.
+    second_order: bool,
 }
 
 impl<T: Scalar, const N: usize> IterLu<T, N> {
-    /// Factor `c I - jac`, by the Schur complement when `second_order`.
+    /// Zero factors, to be overwritten by [`IterLu::refactor`].
+    fn empty() -> Self {
+        Self {
+            lu: Lu {
+                a: [[T::ZERO; N]; N],
+                piv: [0; N],
+            },
+            jq_c: [[T::ZERO; N]; N],
+            inv_c: T::ZERO,
+            second_order: false,
+        }
+    }
+
+    /// New factors of `c I - jac` (see [`IterLu::refactor`]).
+    #[cfg(test)]
     fn factor(
         jac: &[[f64; N]; N],
         c: T,
         one: impl Fn(f64) -> T,
         second_order: bool,
     ) -> Option<Self> {
+        let mut f = Self::empty();
+        f.refactor(jac, c, one, second_order).then_some(f)
+    }
+
+    /// Factor `c I - jac` in place, by the Schur complement when
+    /// `second_order`; `false` if singular to working precision.
+    fn refactor(
+        &mut self,
+        jac: &[[f64; N]; N],
+        c: T,
+        one: impl Fn(f64) -> T,
+        second_order: bool,
+    ) -> bool {
+        self.second_order = second_order;
+        self.inv_c = one(1.0) / c;
+        let a = &mut self.lu.a;
         if second_order {
             let m = N / 2;
-            let inv_c = one(1.0) / c;
-            let mut s = [[T::ZERO; N]; N];
-            let mut jq_c = [[T::ZERO; N]; N];
             for i in 0..m {
                 for j in 0..m {
-                    jq_c[i][j] = one(jac[m + i][j]) * inv_c;
-                    s[i][j] = -one(jac[m + i][m + j]) - jq_c[i][j];
+                    self.jq_c[i][j] = one(jac[m + i][j]) * self.inv_c;
+                    a[i][j] = -one(jac[m + i][m + j]) - self.jq_c[i][j];
                 }
-                s[i][i] = s[i][i] + c;
+                a[i][i] = a[i][i] + c;
             }
-            let lu = Lu::factor_leading(s, m)?;
-            Some(Self::SecondOrder { lu, jq_c, inv_c })
+            self.lu.factor_in_place(m)
         } else {
-            let mut e = [[T::ZERO; N]; N];
             for i in 0..N {
                 for j in 0..N {
-                    e[i][j] = -one(jac[i][j]);
+                    a[i][j] = -one(jac[i][j]);
                 }
-                e[i][i] = e[i][i] + c;
+                a[i][i] = a[i][i] + c;
             }
-            Lu::factor_leading(e, N).map(Self::Full)
+            self.lu.factor_in_place(N)
         }
     }
 
     /// Solve `E x = b` in place.
     fn solve(&self, b: &mut [T; N]) {
-        match self {
-            Self::Full(lu) => lu.solve_leading(b, N),
-            Self::SecondOrder { lu, jq_c, inv_c } => {
-                let m = N / 2;
-                let mut r = [T::ZERO; N];
-                for i in 0..m {
-                    let mut acc = b[m + i];
-                    for j in 0..m {
-                        acc = acc + jq_c[i][j] * b[j];
-                    }
-                    r[i] = acc;
-                }
-                lu.solve_leading(&mut r, m);
-                for i in 0..m {
-                    b[i] = (b[i] + r[i]) * *inv_c;
-                    b[m + i] = r[i];
-                }
+        if !self.second_order {
+            self.lu.solve_leading(b, N);
+            return;
+        }
+        let m = N / 2;
+        let mut r = [T::ZERO; N];
+        for i in 0..m {
+            let mut acc = b[m + i];
+            for j in 0..m {
+                acc = acc + self.jq_c[i][j] * b[j];
             }
+            r[i] = acc;
+        }
+        self.lu.solve_leading(&mut r, m);
+        for i in 0..m {
+            b[i] = (b[i] + r[i]) * self.inv_c;
+            b[m + i] = r[i];
         }
     }
 }
@@ -391,8 +417,10 @@ pub struct Radau5<const N: usize> {
     jac_current: bool,
     /// A new Jacobian is wanted before the next attempt.
     need_jac: bool,
-    lu_real: Option<IterLu<f64, N>>,
-    lu_cplx: Option<IterLu<Cx, N>>,
+    lu_real: IterLu<f64, N>,
+    lu_cplx: IterLu<Cx, N>,
+    /// Both factors are valid (for the step size `lu_h`).
+    lu_ok: bool,
     /// The Jacobian has the second-order structure (see [`IterLu`]).
     second_order: bool,
     /// Step size the LU factors were built for (`None`: invalid).
@@ -462,8 +490,9 @@ impl<const N: usize> Radau5<N> {
             jac: [[0.0; N]; N],
             jac_current: false,
             need_jac: true,
-            lu_real: None,
-            lu_cplx: None,
+            lu_real: IterLu::empty(),
+            lu_cplx: IterLu::empty(),
+            lu_ok: false,
             second_order: false,
             lu_h: None,
             theta: THET,
@@ -610,26 +639,24 @@ impl<const N: usize> Radau5<N> {
     /// Factor `E1 = gamma/h I - J` and `E2 = (alpha + i beta)/h I - J`.
     fn decompose(&mut self, h: f64) -> bool {
         let so = self.second_order;
-        self.lu_real = IterLu::factor(&self.jac, U1 / h, |x| x, so);
         let c = Cx {
             re: ALPH / h,
             im: BETA / h,
         };
-        self.lu_cplx = IterLu::factor(&self.jac, c, |x| Cx { re: x, im: 0.0 }, so);
-        if self.lu_real.is_some() && self.lu_cplx.is_some() {
-            self.lu_h = Some(h);
-            true
-        } else {
-            self.lu_h = None;
-            false
-        }
+        self.lu_ok = self.lu_real.refactor(&self.jac, U1 / h, |x| x, so)
+            && self
+                .lu_cplx
+                .refactor(&self.jac, c, |x| Cx { re: x, im: 0.0 }, so);
+        self.lu_h = self.lu_ok.then_some(h);
+        self.lu_ok
     }
 
     /// Simplified Newton iteration for the stage increments of a step `h`.
     fn newton(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized), h: f64) -> Newton<N> {
-        let (Some(lu1), Some(lu2)) = (self.lu_real.as_ref(), self.lu_cplx.as_ref()) else {
+        if !self.lu_ok {
             return Newton::Diverged;
-        };
+        }
+        let (lu1, lu2) = (&self.lu_real, &self.lu_cplx);
         let fac1 = U1 / h;
         let (alphn, betan) = (ALPH / h, BETA / h);
         let scal = self.scal();
@@ -749,9 +776,10 @@ impl<const N: usize> Radau5<N> {
         z: &[[f64; N]; 3],
         reject: bool,
     ) -> f64 {
-        let Some(lu1) = self.lu_real.as_ref() else {
+        if !self.lu_ok {
             return f64::INFINITY;
-        };
+        }
+        let lu1 = &self.lu_real;
         let scal = self.scal();
         let (hee1, hee2, hee3) = (DD1 / h, DD2 / h, DD3 / h);
         let f2: [f64; N] =
@@ -1035,7 +1063,7 @@ mod tests {
         for h in [1e-6, 1e-3, 1.0, 100.0] {
             let c = U1 / h;
             let lu = IterLu::factor(&jac, c, |v| v, true).unwrap();
-            assert!(matches!(lu, IterLu::SecondOrder { .. }));
+            assert!(lu.second_order);
             let mut b: [f64; 6] =
                 std::array::from_fn(|i| c * x[i] - (0..6).map(|j| jac[i][j] * x[j]).sum::<f64>());
             let b_norm = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
