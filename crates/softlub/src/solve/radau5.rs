@@ -374,7 +374,7 @@ impl<T: Scalar, const N: usize> IterLu<T, N> {
 /// first-order form; finite differences of `q' = v` give it exactly too).
 fn is_second_order<const N: usize>(jac: &[[f64; N]; N]) -> bool {
     let m = N / 2;
-    N % 2 == 0
+    N.is_multiple_of(2)
         && N > 0
         && (0..m).all(|i| (0..N).all(|j| jac[i][j] == if j == m + i { 1.0 } else { 0.0 }))
 }
