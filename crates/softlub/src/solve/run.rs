@@ -376,7 +376,7 @@ fn blow_up_stop(t: f64, y: &[f64; 6]) -> Stop {
 /// like `1/m_z`) the simplified Newton iteration, whose Jacobian is that of
 /// the step's start, starts to diverge or to converge too slowly above 0.3-0.35;
 /// below it the explicit method's fractions (0.2 at rtol 1e-8, 0.1 at
-/// 1e-10) cost 15 % and 12 % more right-hand sides on Fig. 5 fast.
+/// 1e-10) cost 17 % and 12 % more right-hand sides on Fig. 5 fast.
 const IMPLICIT_APPROACH_FRACTION: f64 = 0.3;
 
 /// A model's state derivative as the integrators see it: states whose gap
