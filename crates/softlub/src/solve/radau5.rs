@@ -7,9 +7,10 @@
 //!   `N x N` system `(gamma/h I - J)` and one complex one
 //!   (`((alpha + i beta)/h I - J)`), both factored by a small partial-pivoting
 //!   LU (written here, no allocation).
-//! - Jacobian `J` by forward differences of the right-hand side, reused over
-//!   steps while the Newton iteration contracts fast (`theta <= 0.001`), as
-//!   RADAU5 does.
+//! - Jacobian `J` from [`OdeRhs::jacobian`] when the problem has one in
+//!   closed form, else by forward differences of the right-hand side; reused
+//!   over steps while the Newton iteration contracts fast (`theta <= 0.001`),
+//!   as RADAU5 does.
 //! - Error estimate of the embedded order-3 formula filtered by
 //!   `(I - h gamma0 J)^-1` (a second filter with a fresh evaluation after a
 //!   rejection), Gustafsson's predictive step-size controller.
@@ -197,12 +198,21 @@ struct Lu<T, const N: usize> {
 impl<T: Scalar, const N: usize> Lu<T, N> {
     /// Factor `a`; `None` if it is singular to working precision (a zero or
     /// non-finite pivot).
-    fn factor(mut a: [[T; N]; N]) -> Option<Self> {
-        let mut piv = [0; N];
-        for k in 0..N {
+    #[cfg(test)]
+    fn factor(a: [[T; N]; N]) -> Option<Self> {
+        let mut lu = Self { a, piv: [0; N] };
+        lu.factor_in_place(N).then_some(lu)
+    }
+
+    /// Factor the leading `n x n` block of the matrix held in `self.a`
+    /// (`n <= N`; the rest is ignored) in place; `false` if it is singular to
+    /// working precision.
+    fn factor_in_place(&mut self, n: usize) -> bool {
+        let a = &mut self.a;
+        for k in 0..n {
             let mut p = k;
             let mut best = a[k][k].magnitude();
-            for (i, row) in a.iter().enumerate().skip(k + 1) {
+            for (i, row) in a.iter().enumerate().take(n).skip(k + 1) {
                 let m = row[k].magnitude();
                 if m > best {
                     best = m;
@@ -210,45 +220,163 @@ impl<T: Scalar, const N: usize> Lu<T, N> {
                 }
             }
             if best == 0.0 || !best.is_finite() {
-                return None;
+                return false;
             }
-            piv[k] = p;
+            self.piv[k] = p;
             a.swap(k, p);
             let pivot = a[k][k];
-            for i in k + 1..N {
+            for i in k + 1..n {
                 let l = a[i][k] / pivot;
                 a[i][k] = l;
                 if l.magnitude() != 0.0 {
-                    for j in k + 1..N {
+                    for j in k + 1..n {
                         let u = a[k][j];
                         a[i][j] = a[i][j] - l * u;
                     }
                 }
             }
         }
-        Some(Self { a, piv })
+        true
     }
 
-    /// Solve `A x = b` in place.
-    fn solve(&self, b: &mut [T; N]) {
-        for k in 0..N {
+    /// Solve `A x = b` in place for the leading `n` components.
+    fn solve_leading(&self, b: &mut [T; N], n: usize) {
+        for k in 0..n {
             b.swap(k, self.piv[k]);
         }
-        for i in 0..N {
+        for i in 0..n {
             let mut s = b[i];
             for j in 0..i {
                 s = s - self.a[i][j] * b[j];
             }
             b[i] = s;
         }
-        for i in (0..N).rev() {
+        for i in (0..n).rev() {
             let mut s = b[i];
-            for j in i + 1..N {
+            for j in i + 1..n {
                 s = s - self.a[i][j] * b[j];
             }
             b[i] = s / self.a[i][i];
         }
     }
+
+    /// Solve `A x = b` in place.
+    #[cfg(test)]
+    fn solve(&self, b: &mut [T; N]) {
+        self.solve_leading(b, N)
+    }
+}
+
+/// Factors of an iteration matrix `E = c I - J` (`c = gamma/h`, or
+/// `(alpha + i beta)/h` for the complex system).
+///
+/// When the Jacobian has the structure of a second-order system written in
+/// first-order form, `y = (q, v)` with `q' = v` (`J = [[0, I], [J_q, J_v]]`,
+/// halves of size `m = N/2`), eliminating the first half leaves the Schur
+/// complement `S = c I - J_v - J_q / c` of size `m`: `S x_v = b_v + (J_q/c)
+/// b_q`, `x_q = (b_q + x_v)/c`. Its LU costs an eighth of the full one. The
+/// pivot block `c I` is the matrix's own diagonal, so no growth beyond `|S|`.
+#[derive(Debug, Clone, Copy)]
+struct IterLu<T, const N: usize> {
+    /// LU of `E`, or of `S` in the leading `m x m` block.
+    lu: Lu<T, N>,
+    /// `J_q / c` (second-order structure only).
+    jq_c: [[T; N]; N],
+    /// `1 / c`.
+    inv_c: T,
+    /// Factored through the Schur complement.
+    second_order: bool,
+}
+
+impl<T: Scalar, const N: usize> IterLu<T, N> {
+    /// Zero factors, to be overwritten by [`IterLu::refactor`].
+    fn empty() -> Self {
+        Self {
+            lu: Lu {
+                a: [[T::ZERO; N]; N],
+                piv: [0; N],
+            },
+            jq_c: [[T::ZERO; N]; N],
+            inv_c: T::ZERO,
+            second_order: false,
+        }
+    }
+
+    /// New factors of `c I - jac` (see [`IterLu::refactor`]).
+    #[cfg(test)]
+    fn factor(
+        jac: &[[f64; N]; N],
+        c: T,
+        one: impl Fn(f64) -> T,
+        second_order: bool,
+    ) -> Option<Self> {
+        let mut f = Self::empty();
+        f.refactor(jac, c, one, second_order).then_some(f)
+    }
+
+    /// Factor `c I - jac` in place, by the Schur complement when
+    /// `second_order`; `false` if singular to working precision.
+    fn refactor(
+        &mut self,
+        jac: &[[f64; N]; N],
+        c: T,
+        one: impl Fn(f64) -> T,
+        second_order: bool,
+    ) -> bool {
+        self.second_order = second_order;
+        self.inv_c = one(1.0) / c;
+        let a = &mut self.lu.a;
+        if second_order {
+            let m = N / 2;
+            for i in 0..m {
+                for j in 0..m {
+                    self.jq_c[i][j] = one(jac[m + i][j]) * self.inv_c;
+                    a[i][j] = -one(jac[m + i][m + j]) - self.jq_c[i][j];
+                }
+                a[i][i] = a[i][i] + c;
+            }
+            self.lu.factor_in_place(m)
+        } else {
+            for i in 0..N {
+                for j in 0..N {
+                    a[i][j] = -one(jac[i][j]);
+                }
+                a[i][i] = a[i][i] + c;
+            }
+            self.lu.factor_in_place(N)
+        }
+    }
+
+    /// Solve `E x = b` in place.
+    fn solve(&self, b: &mut [T; N]) {
+        if !self.second_order {
+            self.lu.solve_leading(b, N);
+            return;
+        }
+        let m = N / 2;
+        let mut r = [T::ZERO; N];
+        for i in 0..m {
+            let mut acc = b[m + i];
+            for j in 0..m {
+                acc = acc + self.jq_c[i][j] * b[j];
+            }
+            r[i] = acc;
+        }
+        self.lu.solve_leading(&mut r, m);
+        for i in 0..m {
+            b[i] = (b[i] + r[i]) * self.inv_c;
+            b[m + i] = r[i];
+        }
+    }
+}
+
+/// Whether `jac` is exactly `[[0, I], [*, *]]` (a second-order system in
+/// first-order form; finite differences of `q' = v` give it exactly too).
+fn is_second_order<const N: usize>(jac: &[[f64; N]; N]) -> bool {
+    let m = N / 2;
+    N.is_multiple_of(2)
+        && N > 0
+        && (0..m).all(|i| (0..N).all(|j| jac[i][j] == if j == m + i { 1.0 } else { 0.0 }))
 }
 
 // ---------------------------------------------------------------------------
@@ -289,8 +417,12 @@ pub struct Radau5<const N: usize> {
     jac_current: bool,
     /// A new Jacobian is wanted before the next attempt.
     need_jac: bool,
-    lu_real: Option<Lu<f64, N>>,
-    lu_cplx: Option<Lu<Cx, N>>,
+    lu_real: IterLu<f64, N>,
+    lu_cplx: IterLu<Cx, N>,
+    /// Both factors are valid (for the step size `lu_h`).
+    lu_ok: bool,
+    /// The Jacobian has the second-order structure (see [`IterLu`]).
+    second_order: bool,
     /// Step size the LU factors were built for (`None`: invalid).
     lu_h: Option<f64>,
     /// Newton contraction of the last iteration.
@@ -358,8 +490,10 @@ impl<const N: usize> Radau5<N> {
             jac: [[0.0; N]; N],
             jac_current: false,
             need_jac: true,
-            lu_real: None,
-            lu_cplx: None,
+            lu_real: IterLu::empty(),
+            lu_cplx: IterLu::empty(),
+            lu_ok: false,
+            second_order: false,
             lu_h: None,
             theta: THET,
             faccon: 1.0,
@@ -451,10 +585,20 @@ impl<const N: usize> Radau5<N> {
         }
     }
 
-    /// Forward-difference Jacobian at `(t, y)`; a perturbation refused by the
+    /// Jacobian at `(t, y)`: the problem's own ([`OdeRhs::jacobian`]) if it
+    /// has one, else forward differences; a perturbation refused by the
     /// right-hand side is tried in the opposite direction, then smaller.
     fn compute_jac(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized)) {
         self.counters.jac_evals += 1;
+        self.jac_current = true;
+        self.need_jac = false;
+        self.lu_h = None;
+        if rhs.jacobian(self.t, &self.y, &mut self.jac)
+            && self.jac.iter().flatten().all(|v| v.is_finite())
+        {
+            self.second_order = is_second_order(&self.jac);
+            return;
+        }
         let mut yp = self.y;
         let mut fp = [0.0; N];
         for j in 0..N {
@@ -486,6 +630,7 @@ impl<const N: usize> Radau5<N> {
             }
             yp[j] = ysafe;
         }
+        self.second_order = is_second_order(&self.jac);
         self.jac_current = true;
         self.need_jac = false;
         self.lu_h = None;
@@ -493,38 +638,25 @@ impl<const N: usize> Radau5<N> {
 
     /// Factor `E1 = gamma/h I - J` and `E2 = (alpha + i beta)/h I - J`.
     fn decompose(&mut self, h: f64) -> bool {
-        let fac1 = U1 / h;
-        let (alphn, betan) = (ALPH / h, BETA / h);
-        let mut e1 = [[0.0; N]; N];
-        let mut e2 = [[Cx::ZERO; N]; N];
-        for i in 0..N {
-            for j in 0..N {
-                e1[i][j] = -self.jac[i][j];
-                e2[i][j] = Cx {
-                    re: -self.jac[i][j],
-                    im: 0.0,
-                };
-            }
-            e1[i][i] += fac1;
-            e2[i][i].re += alphn;
-            e2[i][i].im += betan;
-        }
-        self.lu_real = Lu::factor(e1);
-        self.lu_cplx = Lu::factor(e2);
-        if self.lu_real.is_some() && self.lu_cplx.is_some() {
-            self.lu_h = Some(h);
-            true
-        } else {
-            self.lu_h = None;
-            false
-        }
+        let so = self.second_order;
+        let c = Cx {
+            re: ALPH / h,
+            im: BETA / h,
+        };
+        self.lu_ok = self.lu_real.refactor(&self.jac, U1 / h, |x| x, so)
+            && self
+                .lu_cplx
+                .refactor(&self.jac, c, |x| Cx { re: x, im: 0.0 }, so);
+        self.lu_h = self.lu_ok.then_some(h);
+        self.lu_ok
     }
 
     /// Simplified Newton iteration for the stage increments of a step `h`.
     fn newton(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized), h: f64) -> Newton<N> {
-        let (Some(lu1), Some(lu2)) = (self.lu_real, self.lu_cplx) else {
+        if !self.lu_ok {
             return Newton::Diverged;
-        };
+        }
+        let (lu1, lu2) = (&self.lu_real, &self.lu_cplx);
         let fac1 = U1 / h;
         let (alphn, betan) = (ALPH / h, BETA / h);
         let scal = self.scal();
@@ -644,9 +776,10 @@ impl<const N: usize> Radau5<N> {
         z: &[[f64; N]; 3],
         reject: bool,
     ) -> f64 {
-        let Some(lu1) = self.lu_real else {
+        if !self.lu_ok {
             return f64::INFINITY;
-        };
+        }
+        let lu1 = &self.lu_real;
         let scal = self.scal();
         let (hee1, hee2, hee3) = (DD1 / h, DD2 / h, DD3 / h);
         let f2: [f64; N] =
@@ -725,7 +858,7 @@ impl<const N: usize> Radau5<N> {
             // Step-size proposal (8.25), with the Newton iteration count.
             let nit = NIT as f64;
             let fac = SAFE.min(SAFE * (1.0 + 2.0 * nit) / (newt as f64 + 2.0 * nit));
-            let mut quot = FACR.max(FACL.min(err.powf(0.25) / fac));
+            let mut quot = FACR.max(FACL.min(err.sqrt().sqrt() / fac));
             let mut h_new = h_try / quot;
             if err < 1.0 {
                 let y_new: [f64; N] = std::array::from_fn(|i| self.y[i] + z[2][i]);
@@ -739,7 +872,7 @@ impl<const N: usize> Radau5<N> {
                 // Gustafsson's predictive controller.
                 if !self.first {
                     let facgus =
-                        (self.h_acc / h_try) * (err * err / self.err_acc).powf(0.25) / SAFE;
+                        (self.h_acc / h_try) * (err * err / self.err_acc).sqrt().sqrt() / SAFE;
                     let facgus = FACR.max(FACL.min(facgus));
                     quot = quot.max(facgus);
                     h_new = h_try / quot;
@@ -906,6 +1039,68 @@ mod tests {
             assert!((bc[i] - xc[i]).magnitude() < 1e-14, "{bc:?}");
         }
         assert!(Lu::factor([[1.0, 2.0], [2.0, 4.0]]).is_none());
+    }
+
+    /// The Schur-complement factors of a second-order Jacobian solve `(c I -
+    /// J) x = b` to round-off, for a real and a complex `c` and steps from
+    /// stiff (`|c|` small against `J`) to non-stiff (`|c|` large); the
+    /// structure is detected, and not on a matrix that lacks it.
+    #[test]
+    fn second_order_schur_complement_solves_the_iteration_systems() {
+        let jac = [
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            [-3.0e4, 0.0, 0.5, -2.0e3, 1.5, -0.7],
+            [12.0, 0.0, 0.0, 0.3, -40.0, 2.0],
+            [-5.0, 0.0, 0.0, -0.1, 4.0, -80.0],
+        ];
+        assert!(is_second_order(&jac));
+        let mut broken = jac;
+        broken[1][4] = 1.0 + 1e-15;
+        assert!(!is_second_order(&broken));
+        let x: [f64; 6] = [1.0, -2.0, 0.5, 3.0, -0.25, 7.0];
+        for h in [1e-6, 1e-3, 1.0, 100.0] {
+            let c = U1 / h;
+            let lu = IterLu::factor(&jac, c, |v| v, true).unwrap();
+            assert!(lu.second_order);
+            let mut b: [f64; 6] =
+                std::array::from_fn(|i| c * x[i] - (0..6).map(|j| jac[i][j] * x[j]).sum::<f64>());
+            let b_norm = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            lu.solve(&mut b);
+            for i in 0..6 {
+                assert!(
+                    (b[i] - x[i]).abs() < 1e-12 * b_norm.max(1.0),
+                    "h {h}: {b:?}"
+                );
+            }
+            let cc = Cx {
+                re: ALPH / h,
+                im: BETA / h,
+            };
+            let one = |v| Cx { re: v, im: 0.0 };
+            let xc: [Cx; 6] = std::array::from_fn(|i| Cx {
+                re: x[i],
+                im: 0.5 - x[i],
+            });
+            let mut bc: [Cx; 6] =
+                std::array::from_fn(|i| (0..6).fold(cc * xc[i], |s, j| s - one(jac[i][j]) * xc[j]));
+            let bc_norm = bc.iter().fold(0.0f64, |s, v| s.max(v.magnitude()));
+            let full = IterLu::factor(&jac, cc, one, false).unwrap();
+            let mut bf = bc;
+            IterLu::factor(&jac, cc, one, true).unwrap().solve(&mut bc);
+            full.solve(&mut bf);
+            for i in 0..6 {
+                assert!(
+                    (bc[i] - xc[i]).magnitude() < 1e-12 * bc_norm.max(1.0),
+                    "h {h}: {bc:?}"
+                );
+                assert!(
+                    (bf[i] - xc[i]).magnitude() < 1e-12 * bc_norm.max(1.0),
+                    "h {h}: {bf:?}"
+                );
+            }
+        }
     }
 
     /// Van der Pol with mu = 1000 in Liénard-scaled time (Hairer & Wanner II,
