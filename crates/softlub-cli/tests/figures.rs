@@ -366,3 +366,33 @@ fn replot_fig5_example_runs_on_the_csv() {
     assert!(msg.contains(&format!("({rows} points")), "{msg} vs {rows}");
     assert!(png_size(&std::fs::read(&png).unwrap()).0 > 500);
 }
+
+/// The order-reduced model is named as its flag, `order-reduced`, in the
+/// figures people read (`order_reduced` is the JSON and table name).
+#[test]
+fn plots_name_the_order_reduced_model_as_its_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("or.svg");
+    let st = Command::new(BIN)
+        .args([
+            "run",
+            "--preset",
+            "fig5-slow",
+            "--model",
+            "order-reduced",
+            "--t-end",
+            "5",
+            "--plot",
+        ])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.contains("order-reduced"), "no model name in the legend");
+    assert!(!svg.contains("order_reduced"));
+}

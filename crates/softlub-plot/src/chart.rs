@@ -154,6 +154,9 @@ pub enum LegendPlace {
     Below,
     /// Right of the axes (maps).
     Right,
+    /// No legend: the panel repeats the curves of another panel whose legend
+    /// explains them (a zoom, [`crate::zoom`]).
+    Hidden,
 }
 
 /// One set of axes.

@@ -25,6 +25,11 @@ const TICK: f64 = 7.5;
 const LEGEND: f64 = 7.5;
 const REF: f64 = 7.0;
 const TICK_LEN: f64 = 3.0;
+/// Clearance between a label or legend and the left or right edge of its
+/// panel's cell (for the outer columns, the page edge), in points.
+pub const EDGE: f64 = 6.0;
+/// Gap between a horizontal reference line's end and its label, in points.
+const REF_GAP: f64 = 5.0;
 
 /// A rectangle on the page (points, y downwards).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,6 +86,9 @@ pub enum Kind {
     Data(usize, String),
     /// A panel's plot area.
     PlotArea(usize),
+    /// A panel's cell: the part of the page that holds its plot area,
+    /// labels and legend.
+    Cell(usize),
 }
 
 /// One placed box.
@@ -262,9 +270,28 @@ impl Entry {
     }
 }
 
-/// Split markup at spaces outside `$...$` into lines no wider than `w`
-/// (a single word wider than `w` stays whole).
-fn wrap_markup(markup: &str, size: f64, w: f64) -> Vec<String> {
+/// A relation sign between a label and its value ("=", "≈", "<" ...).
+fn is_relation(word: &str) -> bool {
+    matches!(
+        word.trim_matches('$'),
+        "=" | "≈" | "<" | ">" | "≤" | "≥" | r"\approx" | r"\le" | r"\ge"
+    )
+}
+
+/// A word that is a number ("0.79", "−2.5", "6.366,", "$10^3$").
+fn is_number(word: &str) -> bool {
+    let w = word.trim_start_matches('$');
+    let w = w
+        .strip_prefix('−')
+        .or_else(|| w.strip_prefix('-'))
+        .unwrap_or(w);
+    w.starts_with(|c: char| c.is_ascii_digit())
+}
+
+/// The unbreakable pieces of markup: words split at spaces outside
+/// `$...$`, with a number or a relation sign kept on the word before it
+/// ("paper ≈ 0.79", "$T$ = 6.366" never break).
+fn chunks(markup: &str) -> Vec<String> {
     let mut words: Vec<String> = Vec::new();
     let mut cur = String::new();
     let mut in_math = false;
@@ -279,14 +306,33 @@ fn wrap_markup(markup: &str, size: f64, w: f64) -> Vec<String> {
         }
     }
     words.push(cur);
-    let mut lines: Vec<String> = Vec::new();
+    let mut out: Vec<String> = Vec::new();
+    let mut glue_next = false;
     for word in words {
-        match lines.last_mut() {
-            Some(l) if text::width(&format!("{l} {word}"), size) <= w => {
-                l.push(' ');
-                l.push_str(&word);
+        let glue = glue_next || is_relation(&word) || is_number(&word);
+        glue_next = is_relation(&word);
+        match out.last_mut() {
+            Some(last) if glue => {
+                last.push(' ');
+                last.push_str(&word);
             }
-            _ => lines.push(word),
+            _ => out.push(word),
+        }
+    }
+    out
+}
+
+/// Split markup into lines no wider than `w`, breaking only between
+/// [`chunks`] (a single chunk wider than `w` stays whole).
+fn wrap_markup(markup: &str, size: f64, w: f64) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for chunk in chunks(markup) {
+        match lines.last_mut() {
+            Some(l) if text::width(&format!("{l} {chunk}"), size) <= w => {
+                l.push(' ');
+                l.push_str(&chunk);
+            }
+            _ => lines.push(chunk),
         }
     }
     lines
@@ -371,6 +417,12 @@ fn legend_x0(left: f64) -> f64 {
     left.min(30.0)
 }
 
+/// Width available to a legend under the axes of a panel with left margin
+/// `left`: to the clearance [`EDGE`] before the cell's right edge.
+fn legend_width(cell_w: f64, left: f64) -> f64 {
+    cell_w - legend_x0(left) - EDGE
+}
+
 /// Margins of one panel.
 struct Margins {
     left: f64,
@@ -415,12 +467,16 @@ fn plan(panel: &Panel, cell_w: f64) -> PanelPlan {
         .iter()
         .map(|l| text::width(l, REF))
         .fold(0.0, f64::max);
-    let mut entries = entries(panel, &prepared);
+    let mut entries = if panel.legend == LegendPlace::Hidden {
+        Vec::new()
+    } else {
+        entries(panel, &prepared)
+    };
     let legend_right = panel.legend == LegendPlace::Right;
     if legend_right {
         fit(&mut entries, 0.4 * cell_w);
     } else {
-        fit(&mut entries, cell_w - legend_x0(left) - 4.0);
+        fit(&mut entries, legend_width(cell_w, left));
     }
     let legend_w = if legend_right {
         entries.iter().map(Entry::width).fold(0.0, f64::max) + 8.0
@@ -428,9 +484,9 @@ fn plan(panel: &Panel, cell_w: f64) -> PanelPlan {
         0.0
     };
     let mut right = if right_labels > 0.0 {
-        right_labels + 6.0
+        REF_GAP + right_labels + EDGE
     } else {
-        6.0
+        EDGE
     } + legend_w;
     let has_v = panel
         .lines
@@ -455,17 +511,17 @@ fn plan(panel: &Panel, cell_w: f64) -> PanelPlan {
     }
     // The last x tick label is centred on its tick: when that tick is near
     // the right edge of the plot area, half the label hangs into the right
-    // margin, which must hold it (with 2 pt to spare) so that it stays in
-    // the cell and on the page.
+    // margin, which must hold it (with the clearance EDGE) so that it stays
+    // in the cell and on the page.
     if let Some(&last) = xt.0.last() {
         let half = text::width(&tick_label(last, xt.1), TICK) / 2.0;
         let inside = plot_w * (xr.1 - last) / (xr.1 - xr.0).max(1e-300);
-        right = right.max(legend_w + half - inside + 2.0);
+        right = right.max(legend_w + half - inside + EDGE);
     }
     let legend_rows = if legend_right {
         0
     } else {
-        flow(&entries, cell_w - legend_x0(left) - 4.0).1
+        flow(&entries, legend_width(cell_w, left)).1
     };
     let bottom = TICK_LEN + TICK * 1.4 + AXIS * 1.5 + legend_rows as f64 * LEGEND_ROW + 4.0;
     PanelPlan {
@@ -560,6 +616,16 @@ pub fn layout(fig: &Figure) -> Laid {
             x1: cx + cell_w - pl.m.right,
             y1: y_row + base_top + plot_h,
         };
+        boxes.push(Placed {
+            kind: Kind::Cell(i),
+            bbox: BBox {
+                x0: cx,
+                y0: y_row,
+                x1: cx + cell_w,
+                y1: y_row + row_h[r],
+            },
+            text: String::new(),
+        });
         draw_panel(&mut svg, &mut boxes, i, panel, pl, area, cx, cell_w);
     }
     svg.push_str("</svg>\n");
@@ -898,7 +964,7 @@ fn ref_labels(
         }
     }
     for ((y0, label), y) in hs.iter().zip(&ys) {
-        let x = a.x1 + 5.0;
+        let x = a.x1 + REF_GAP;
         let yb = y + REF * 0.35;
         let _ = writeln!(
             svg,
@@ -970,7 +1036,7 @@ fn legend(
     } else {
         let y = a.y1 + TICK_LEN + TICK * 1.4 + AXIS * 1.5 + 2.0;
         let x0 = legend_x0(pl.m.left);
-        ((cx + x0, y), flow(&pl.entries, cell_w - x0 - 4.0).0)
+        ((cx + x0, y), flow(&pl.entries, legend_width(cell_w, pl.m.left)).0)
     };
     let mut bbox: Option<BBox> = None;
     for (e, (row, dx)) in pl.entries.iter().zip(&pos) {
@@ -1048,6 +1114,38 @@ mod tests {
         assert_eq!(tick_label(-2.5, 2.5), "−2.5");
         assert_eq!(tick_label(0.25, 0.25), "0.25");
         assert_eq!(tick_label(40.0, 20.0), "40");
+    }
+
+    /// A legend entry breaks between words, never between a label and its
+    /// number: "at $T$ = 6.366" keeps "$T$ = 6.366" on one line, "paper ≈
+    /// 0.79" stays whole.
+    #[test]
+    fn wrapping_keeps_a_label_with_its_number() {
+        let e = "singularity (normal, capture while sliding) at $T$ = 6.366";
+        let full = text::width(e, LEGEND);
+        // Every width that forces a break: the number never stands alone.
+        let mut w = full - 1.0;
+        while w > 20.0 {
+            let lines = wrap_markup(e, LEGEND, w);
+            assert!(lines.len() > 1, "{w}: {lines:?}");
+            assert_eq!(lines.join(" "), e);
+            for l in &lines {
+                assert!(!is_number(l) && !is_relation(l), "{w}: {lines:?}");
+                assert!(
+                    !l.starts_with("= ") && !l.ends_with(" ="),
+                    "{w}: {lines:?}"
+                );
+            }
+            assert!(lines.iter().any(|l| l.ends_with("$T$ = 6.366")), "{lines:?}");
+            w -= 7.0;
+        }
+        assert_eq!(chunks("paper ≈ 0.79"), vec!["paper ≈ 0.79"]);
+        assert_eq!(
+            chunks(r"$\Delta_{c1}$ 0.6198 and −2.5"),
+            vec![r"$\Delta_{c1}$ 0.6198", "and −2.5"]
+        );
+        let narrow = wrap_markup("paper ≈ 0.79", LEGEND, 5.0);
+        assert_eq!(narrow, vec!["paper ≈ 0.79"]);
     }
 
     /// Subscripts go down by dy and come back; italics are marked.

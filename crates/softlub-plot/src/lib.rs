@@ -13,7 +13,8 @@
 //! into an anti-aliased PNG at any resolution (resvg) or a vector PDF
 //! (svg2pdf), both with the one embedded font family. [`style`] is the
 //! visual grammar every figure shares; [`data`] writes the tidy CSV and the
-//! JSON caption beside a figure.
+//! JSON caption beside a figure. [`zoom`] gives a run that stops early on a
+//! long time axis a panel of its own.
 //!
 //! ```
 //! use softlub_plot::chart::{Curve, Figure, Panel, RefLine, Rgb};
@@ -46,6 +47,7 @@ pub mod render;
 pub mod style;
 pub mod sweep_map;
 pub mod text;
+pub mod zoom;
 
 pub use chart::Figure;
 pub use error::{Error, Result};

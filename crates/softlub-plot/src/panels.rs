@@ -125,7 +125,7 @@ pub fn standard_figure(title: &str, run: &Run) -> Figure {
     let end = end_mark(run);
     let pred = Predictions::new(p, i.x_g_dot);
     let color = Rgb::BLUE;
-    let model = t.model.name();
+    let model = t.model.flag_name();
 
     let style = Model::of(t.model);
     let mut gap = Panel::new("(a) gap", "$T$", r"$\Delta$");
@@ -258,72 +258,39 @@ pub fn compare_figure(preset: Option<Preset>, params: &Params, runs: &[Run]) -> 
     // One colour per model as well as its line style: three models on one
     // axis stay apart in grey-scale print too.
     let colors = [Rgb::BLUE, Rgb::ORANGE, Rgb::GREEN, Rgb::PURPLE];
-    let stops: Vec<f64> = runs.iter().map(|r| r.trajectory.stop.t).collect();
-    let longest = stops.iter().copied().fold(0.0, f64::max);
-    let shortest = stops.iter().copied().fold(f64::INFINITY, f64::min);
-    // A run that stops early would be squeezed against the axis of the
-    // longest: a second row zooms onto it.
-    let zoom = (shortest.is_finite() && shortest > 0.0 && shortest < 0.25 * longest)
-        .then_some((0.0, 1.08 * shortest));
-    let mut panels = Vec::new();
-    for (row, range) in [(0, None), (1, zoom)] {
-        if row == 1 && range.is_none() {
-            continue;
-        }
-        let until = |t: &str| match range {
-            Some((_, b)) => format!("{t}, to $T$ = {}", number(b)),
-            None => t.to_string(),
-        };
-        let k = panels.len();
-        let letter = |i: usize| char::from(b'a' + (k + i) as u8);
-        let mut row_panels = vec![
-            Panel::new(
-                format!("({}) {}", letter(0), until("gap")),
-                "$T$",
-                r"$\Delta$",
-            ),
-            Panel::new(
-                format!("({}) {}", letter(1), until("tangential velocity")),
-                "$T$",
-                "$X_G'$",
-            ),
-            Panel::new(
-                format!("({}) {}", letter(2), until("spin")),
-                "$T$",
-                r"$\Theta'$",
-            ),
+    let mut panels = vec![
+        Panel::new("(a) gap", "$T$", r"$\Delta$"),
+        Panel::new("(b) tangential velocity", "$T$", "$X_G'$"),
+        Panel::new("(c) spin", "$T$", r"$\Theta'$"),
+    ];
+    for (r, color) in runs.iter().zip(colors) {
+        let name = r.trajectory.model.flag_name();
+        let end = end_mark(r);
+        let values: [fn(&Sample) -> f64; 3] = [
+            |s| s.state.delta,
+            |s| s.state.x_g_dot,
+            |s| s.state.theta_dot,
         ];
-        for (r, color) in runs.iter().zip(colors) {
-            let name = r.trajectory.model.name().replace('_', "-");
-            let end = end_mark(r);
-            let values: [fn(&Sample) -> f64; 3] = [
-                |s| s.state.delta,
-                |s| s.state.x_g_dot,
-                |s| s.state.theta_dot,
-            ];
-            for (panel, f) in row_panels.iter_mut().zip(values) {
-                panel.curves.push(
-                    Curve::new(name.clone(), series(r, f), color)
-                        .model(Model::of(r.trajectory.model))
-                        .ending(end.clone()),
-                );
-            }
+        for (panel, f) in panels.iter_mut().zip(values) {
+            panel.curves.push(
+                Curve::new(name, series(r, f), color)
+                    .model(Model::of(r.trajectory.model))
+                    .ending(end.clone()),
+            );
         }
-        for s in softlub::closed_form::singular_heights(params) {
-            if s.block == softlub::solve::Block::Normal {
-                row_panels[0].lines.push(RefLine::h(
-                    format!(r"$\Delta_{{c1}}$: {}", number(s.height)),
-                    s.height,
-                ));
-            }
-        }
-        for p in &mut row_panels {
-            p.x_range = range;
-            restrict_lines(p);
-        }
-        panels.extend(row_panels);
     }
-    Figure {
+    for s in softlub::closed_form::singular_heights(params) {
+        if s.block == softlub::solve::Block::Normal {
+            panels[0].lines.push(RefLine::h(
+                format!(r"$\Delta_{{c1}}$: {}", number(s.height)),
+                s.height,
+            ));
+        }
+    }
+    for p in &mut panels {
+        restrict_lines(p);
+    }
+    let mut fig = Figure {
         title: format!(
             "softlub compare{}: asymptotic, order-reduced and full thin-film models",
             preset
@@ -335,10 +302,14 @@ pub fn compare_figure(preset: Option<Preset>, params: &Params, runs: &[Run]) -> 
         columns: 3,
         notes: runs
             .iter()
-            .map(|r| format!("{}: {}", r.trajectory.model.name(), stop_sentence(r)))
+            .map(|r| format!("{}: {}", r.trajectory.model.flag_name(), stop_sentence(r)))
             .collect(),
         panel_size: (560, 420),
-    }
+    };
+    // A run that stops early would be squeezed against the axis of the
+    // longest: a second row zooms onto it.
+    crate::zoom::add_zoom_row(&mut fig);
+    fig
 }
 
 /// Pressure and gap profiles of full-model snapshots, one curve per time,

@@ -125,7 +125,9 @@ pub fn grammar_markdown() -> String {
      the legend under each panel names them. Closed forms — reference lines such as the singular height Δc1, \
      Δ∞ (ssh), U∞ (ssv), U_c (tresh), and curves such as Δ_eq(X_G′(T)) — are thin grey dashed lines, \
      labelled in the margin beside the panel. A filled circle with a black rim ends a curve that stopped \
-     (singularity, contact, blow-up); the legend says which stop. Each figure's data is in `figN.csv` \
+     (singularity, contact, blow-up); the legend says which stop. A run that stops within the first quarter \
+     of a longer run's time axis gets a second row of panels zoomed onto it, titled with their end time \
+     (Fig. 7); the legend above explains them. Each figure's data is in `figN.csv` \
      (columns figure, panel, series, model, t, value) and its caption in `figN.json`.\n"
         .to_string()
 }

@@ -102,9 +102,14 @@ fn is_label(k: &Kind) -> bool {
     )
 }
 
+/// Clearance every label keeps from the page's and its panel cell's left
+/// and right edges, in points (a label that "fits only just" fails).
+const CLEAR: f64 = 4.0;
+
 /// Golden layout check, computed from the layout: no legend or label box
-/// intersects another label box, and no legend or reference label
-/// intersects a curve's (or marker set's) data bounding box.
+/// intersects another label box, no legend or reference label intersects a
+/// curve's (or marker set's) data bounding box, and every label keeps
+/// [`CLEAR`] from the page's edges and from its panel cell's sides.
 #[test]
 fn no_label_or_legend_covers_another_label_or_data() {
     for (name, l) in laid() {
@@ -115,6 +120,13 @@ fn no_label_or_legend_covers_another_label_or_data() {
             .filter(|b| matches!(b.kind, Kind::Data(..)))
             .collect();
         assert!(!data.is_empty(), "{name}: no data boxes");
+        let cells: Vec<_> = l
+            .boxes
+            .iter()
+            .filter(|b| matches!(b.kind, Kind::Cell(_)))
+            .map(|b| b.bbox)
+            .collect();
+        assert!(!cells.is_empty(), "{name}: no panel cells");
         for (i, a) in labels.iter().enumerate() {
             for b in &labels[i + 1..] {
                 assert!(
@@ -139,16 +151,39 @@ fn no_label_or_legend_covers_another_label_or_data() {
                     d.bbox
                 );
             }
-            // Every label lies on the page.
+            // Every label lies on the page, clear of its edges.
             assert!(
-                a.bbox.x0 >= -0.5
-                    && a.bbox.y0 >= -0.5
-                    && a.bbox.x1 <= l.width + 0.5
-                    && a.bbox.y1 <= l.height + 0.5,
-                "{name}: {:?} {:?} off the page {:?}",
+                a.bbox.x0 >= CLEAR
+                    && a.bbox.y0 >= 1.0
+                    && a.bbox.x1 <= l.width - CLEAR
+                    && a.bbox.y1 <= l.height - 1.0,
+                "{name}: {:?} {:?} {:?} not inside the page {} x {} with {CLEAR} pt to spare",
                 a.kind,
                 a.text,
-                a.bbox
+                a.bbox,
+                l.width,
+                l.height
+            );
+            // A panel's labels and legend stay inside its cell, clear of
+            // its left and right edges (nothing runs into the next panel).
+            if a.kind == Kind::Title {
+                continue;
+            }
+            let (cx, cy) = (
+                0.5 * (a.bbox.x0 + a.bbox.x1),
+                0.5 * (a.bbox.y0 + a.bbox.y1),
+            );
+            let cell = cells
+                .iter()
+                .find(|c| c.x0 <= cx && cx <= c.x1 && c.y0 <= cy && cy <= c.y1)
+                .unwrap_or_else(|| panic!("{name}: {:?} {:?} in no cell", a.kind, a.text));
+            assert!(
+                a.bbox.x0 >= cell.x0 + CLEAR && a.bbox.x1 <= cell.x1 - CLEAR,
+                "{name}: {:?} {:?} {:?} within {CLEAR} pt of its cell's edge {:?}",
+                a.kind,
+                a.text,
+                a.bbox,
+                cell
             );
         }
     }
@@ -362,5 +397,70 @@ fn figure_csv_equals_the_runs_samples() {
             rows.iter().all(|r| r.t.is_finite() && r.value.is_finite()),
             "{name}"
         );
+    }
+}
+
+/// A run that stops early gets an axis that shows it. `compare` on the Fig. 5
+/// slow case: the asymptotic run crashes at T = 1.27 on the order-reduced
+/// run's T = 20 axis, so a second row zooms to just past the crash, with the
+/// stop marker inside. Fig. 7: the asymptotic run stops at T = 6.37 while
+/// the full model is drawn to T = 200, where its steady state is quoted;
+/// both axes are there.
+#[test]
+fn a_run_that_stops_early_gets_a_zoom_row() {
+    let get = |n: &str| &all().iter().find(|(m, _)| m == n).unwrap().1;
+    let stop_of = |p: &softlub_plot::chart::Panel| {
+        p.curves
+            .iter()
+            .filter(|c| c.end.is_some())
+            .map(|c| c.points.last().unwrap().0)
+            .fold(f64::INFINITY, f64::min)
+    };
+    for (name, long_end, rows) in [("compare", 20.0, 3), ("fig7", 200.0, 2)] {
+        let f = get(name);
+        assert_eq!(f.panels.len(), 2 * rows, "{name}");
+        let l = &laid().iter().find(|(m, _)| m == name).unwrap().1;
+        for k in 0..rows {
+            let (long, zoom) = (&f.panels[k], &f.panels[rows + k]);
+            let t_stop = stop_of(long);
+            assert!(t_stop < 0.1 * long_end, "{name}: stop {t_stop}");
+            // The long panel still runs to the end of the longest run.
+            let t_max = long
+                .curves
+                .iter()
+                .flat_map(|c| c.points.iter().map(|p| p.0))
+                .fold(0.0, f64::max);
+            assert!(long.x_range.is_none() && (t_max - long_end).abs() < 1e-9);
+            // The zoom ends 8-20 % past the stop: the stop is visible.
+            let (a, b) = zoom.x_range.unwrap();
+            assert_eq!(a, 0.0);
+            assert!(b > 1.08 * t_stop && b < 1.2 * t_stop, "{name}: {b} {t_stop}");
+            assert!(zoom.title.contains("to $T$ ="), "{}", zoom.title);
+            // In the layout, the stopped curve spans most of the zoom's plot
+            // area, and a few per cent of the long panel's.
+            let stopped = &zoom.curves.iter().find(|c| c.end.is_some()).unwrap().series;
+            let share = |i: usize| {
+                let area = l
+                    .boxes
+                    .iter()
+                    .find(|x| x.kind == Kind::PlotArea(i))
+                    .unwrap()
+                    .bbox;
+                let d = l
+                    .boxes
+                    .iter()
+                    .find(|x| x.kind == Kind::Data(i, stopped.clone()))
+                    .unwrap()
+                    .bbox;
+                (d.x1 - d.x0) / (area.x1 - area.x0)
+            };
+            assert!(share(rows + k) > 0.8, "{name}: {}", share(rows + k));
+            assert!(share(k) < 0.1, "{name}: {}", share(k));
+        }
+    }
+    // Figures whose axes are fixed (Fig. 3's own zoom, Figs. 5 and 6) or
+    // whose stops are visible (Fig. 4) get no second row.
+    for (name, n) in [("fig3", 2), ("fig4", 2), ("fig5", 2), ("fig6", 2)] {
+        assert_eq!(get(name).panels.len(), n, "{name}");
     }
 }

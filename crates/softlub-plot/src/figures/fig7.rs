@@ -41,7 +41,8 @@ pub(super) fn build() -> Result<PaperFigure> {
     gap.lines
         .push(RefLine::h(format!(r"$\Delta_{{c1}}$ {}", number(dc1)), dc1));
     // No fixed range: the axis runs to the end of the longest run drawn (the
-    // full model's steady state is quoted at its end time, T = 200).
+    // full model's steady state is quoted at its end time, T = 200); the
+    // asymptotic run, which stops at T = 6.4, gets a zoom row (crate::zoom).
     let mut xv = Panel::new("(b) tangential velocity", "$T$", "$X_G'$");
     xv.curves.push(
         Curve::new(

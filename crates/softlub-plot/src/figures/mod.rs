@@ -134,7 +134,8 @@ pub struct PaperFigure {
     pub extra_panel: Option<Panel>,
 }
 
-/// Build Figs. 2–7 with the extra models drawn beside.
+/// Build Figs. 2–7 with the extra models drawn beside, and a zoom row
+/// ([`crate::zoom`]) where a run stops early on a longer run's axis.
 ///
 /// # Errors
 /// A failing integration of the asymptotic or rigid model (never expected for
@@ -151,6 +152,10 @@ pub fn build(extras: &[ExtraModel]) -> Result<Vec<PaperFigure>> {
     for f in &mut v {
         add_extras(f, extras);
         place_extra_panel(f, extras);
+        // A run that stops early on the axis of a longer one (Fig. 7: the
+        // asymptotic run's stop at T = 6.4 beside the full model's steady
+        // state at T = 200) gets a row zoomed onto it.
+        crate::zoom::add_zoom_row(&mut f.figure);
     }
     Ok(v)
 }

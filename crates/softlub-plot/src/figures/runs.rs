@@ -91,7 +91,7 @@ pub(in crate::figures) fn tolerant(
             };
             let note = format!(
                 "the {} integration of {} fails at T = {} ({what}); its curve is drawn up to there",
-                model.name().replace('_', "-"),
+                model.flag_name(),
                 preset.name(),
                 fmt(t)
             );
