@@ -279,26 +279,72 @@
   let runs = { main: null, overlay: null };
   const COLORS = { main: "#1565c0", overlay: "#ef6c00" };
 
+  // Place reference-line labels so that none covers another. Each label
+  // wants to sit just above its line at the left edge; one that would
+  // overlap a label already placed moves right past it, then below its line,
+  // and when neither has room it takes the free row nearest to its line.
+  // items: [{y, w, label}] (y: the line's pixel height, w: text width);
+  // returns boxes {x, y, w, h, label, line} (y: top of the box, line: the
+  // line's height), in the order placed (top line first).
+  function placeRefLabels(items, left, top, width, height, h, pad) {
+    const placed = [];
+    const hit = (a, b) => a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
+    const fits = (b) => b.x + b.w <= left + width && b.y >= top && b.y + b.h <= top + height;
+    const scan = (y, w) => {
+      let x = left + pad;
+      for (;;) {
+        const b = { x, y, w, h };
+        if (!fits(b)) return null;
+        const other = placed.find((p) => hit(p, b));
+        if (!other) return b;
+        x = other.x + other.w + 2 * pad;
+      }
+    };
+    const sorted = items.slice().sort((a, b) => a.y - b.y);
+    for (const it of sorted) {
+      let box = scan(it.y - pad - h, it.w) || scan(it.y + pad, it.w);
+      // Then the free row nearest to the line, half a row at a time.
+      for (let k = 1; !box && k * h < 2 * height; k++) {
+        box = scan(it.y - pad - h - (k * h) / 2, it.w) || scan(it.y + pad + (k * h) / 2, it.w);
+      }
+      // No free place at all (a plot too small for its labels): above the line.
+      if (!box) box = { x: left + pad, y: it.y - pad - h, w: it.w, h };
+      placed.push({ ...box, label: it.label, line: it.y });
+    }
+    return placed;
+  }
+
   function refLines(u, refs) {
     const ctx = u.ctx;
     const { left, top, width, height } = u.bbox;
+    const px = devicePixelRatio;
     ctx.save();
-    ctx.lineWidth = devicePixelRatio;
-    ctx.setLineDash([6 * devicePixelRatio, 4 * devicePixelRatio]);
-    ctx.font = `${11 * devicePixelRatio}px sans-serif`;
+    ctx.lineWidth = px;
+    ctx.setLineDash([6 * px, 4 * px]);
+    ctx.font = `${11 * px}px sans-serif`;
+    const shown = [];
     for (const r of refs) {
       if (r.value === null || r.value === undefined) continue;
       const y = u.valToPos(r.value, "y", true);
       if (!(y >= top && y <= top + height)) continue;
       ctx.strokeStyle = r.color;
-      ctx.fillStyle = r.color;
       ctx.beginPath();
       ctx.moveTo(left, y);
       ctx.lineTo(left + width, y);
       ctx.stroke();
-      ctx.fillText(r.label, left + 4 * devicePixelRatio, y - 3 * devicePixelRatio);
+      shown.push({ y, w: ctx.measureText(r.label).width, label: r.label, color: r.color });
+    }
+    const boxes = placeRefLabels(shown, left, top, width, height, 13 * px, 3 * px);
+    // uPlot leaves its axes' alignment on the context: set both.
+    ctx.textAlign = "left";
+    ctx.textBaseline = "bottom";
+    for (const b of boxes) {
+      ctx.fillStyle = shown.find((s) => s.label === b.label).color;
+      ctx.fillText(b.label, b.x, b.y + b.h);
     }
     ctx.restore();
+    // For the browser test: where the labels went, in canvas pixels.
+    u.refLabelBoxes = boxes;
   }
 
   function plotWidth(el) {
@@ -783,7 +829,14 @@
     await compute();
   }
 
-  window.__softlub = { state: S, plotDigest, runs: () => runs, computes: () => computes };
+  window.__softlub = {
+    state: S,
+    plotDigest,
+    runs: () => runs,
+    computes: () => computes,
+    placeRefLabels,
+    refLabels: (k) => (plots[k] && plots[k].refLabelBoxes) || [],
+  };
   start().catch((e) => {
     window.__errors.push("start: " + e);
     $("status").textContent = "error: " + e;

@@ -242,6 +242,47 @@ async fn explorer_in_headless_chromium() {
     }
 }
 
+/// Two label boxes `{x, y, w, h}` (canvas pixels) overlap.
+fn boxes_overlap(a: &Value, b: &Value) -> bool {
+    let f = |v: &Value, k: &str| v[k].as_f64().unwrap();
+    f(a, "x") < f(b, "x") + f(b, "w")
+        && f(b, "x") < f(a, "x") + f(a, "w")
+        && f(a, "y") < f(b, "y") + f(b, "h")
+        && f(b, "y") < f(a, "y") + f(a, "h")
+}
+
+/// The reference-line labels of plot `k` as drawn: none overlaps another,
+/// and (the case this guards) at least two of the lines lie closer than a
+/// label's height, so labels left at their lines would have collided. The
+/// placement itself is also run on three labels for lines 1 px apart.
+async fn check_ref_labels(c: &Client, k: &str) {
+    let drawn = js(c, &format!("return window.__softlub.refLabels('{k}');")).await;
+    let b = drawn.as_array().unwrap();
+    assert!(b.len() >= 2, "{k}: {drawn}");
+    let line = |v: &Value| v["line"].as_f64().unwrap();
+    let h = b[0]["h"].as_f64().unwrap();
+    assert!(
+        b.iter()
+            .enumerate()
+            .any(|(i, p)| b[i + 1..].iter().any(|q| (line(p) - line(q)).abs() < h)),
+        "{k}: no two reference lines are close: {drawn}"
+    );
+    let synthetic = js(
+        c,
+        "return window.__softlub.placeRefLabels([{y: 100, w: 150, label: 'a'}, \
+         {y: 101, w: 150, label: 'b'}, {y: 102, w: 150, label: 'c'}], 0, 0, 320, 200, 13, 3);",
+    )
+    .await;
+    for set in [&drawn, &synthetic] {
+        let v = set.as_array().unwrap();
+        for (i, p) in v.iter().enumerate() {
+            for q in &v[i + 1..] {
+                assert!(!boxes_overlap(p, q), "labels overlap: {p} {q}");
+            }
+        }
+    }
+}
+
 async fn steps(c: &Client, url: &str, shots: &std::path::Path) {
     // 1. Load the page: it starts on Fig. 7 with the asymptotic model.
     c.goto(url).await.unwrap();
@@ -273,6 +314,7 @@ async fn steps(c: &Client, url: &str, shots: &std::path::Path) {
     );
     let pred = text(c, "predictions").await;
     assert!(pred.contains("U_c"), "{pred}");
+    check_ref_labels(c, "delta").await;
     screenshot(c, shots, "2-fig7").await;
     let fig7_digest = digest(c).await;
 
