@@ -197,3 +197,92 @@ fn tests_cited_by_the_theory_page_exist() {
     assert!(cited > 40, "only {cited} tests cited");
     assert!(missing.is_empty(), "cited but not found: {missing:?}");
 }
+
+/// The README explains what users meet: every outcome class a sweep writes
+/// (its `outcome` table) and every column `softlub run --out` writes, for
+/// every model (its "Reading a trajectory" table).
+#[test]
+fn the_readme_explains_every_outcome_class_and_trajectory_column() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let missing: Vec<&str> = softlub::sweep::Outcome::ALL
+        .iter()
+        .map(|o| o.name())
+        .filter(|n| !readme.contains(&format!("| `{n}` |")))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "outcome classes not in README: {missing:?}"
+    );
+
+    let start = readme.find("### Reading a trajectory").unwrap();
+    let section = &readme[start..];
+    let section = &section[..section[4..].find("\n### ").map_or(section.len(), |e| e + 4)];
+    let mut unexplained = Vec::new();
+    for m in softlub::solve::ModelKind::ALL {
+        let out = Command::new(env!("CARGO_BIN_EXE_softlub"))
+            .args(["run", "--preset", "fig4", "--t-end", "0.01", "--out", "-"])
+            .args(["--model", m.flag_name()])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let csv = String::from_utf8(out.stdout).unwrap();
+        let header = csv.lines().next().unwrap();
+        assert!(header.split(',').count() >= 7, "{header}");
+        for col in header.split(',') {
+            if !section.contains(&format!("`{col}`")) {
+                unexplained.push(format!("{} ({})", col, m.flag_name()));
+            }
+        }
+    }
+    assert!(
+        unexplained.is_empty(),
+        "trajectory columns the README does not explain: {unexplained:?}"
+    );
+}
+
+/// User documents (README, CHANGELOG, BENCHMARKS, docs/, examples/) hold no
+/// development notes: no issue numbers, time budgets or first-person notes.
+#[test]
+fn user_documents_hold_no_development_notes() {
+    let root = root();
+    let user_doc = |p: &Path| {
+        let r = p.strip_prefix(&root).unwrap_or(p);
+        let top = r.components().count() == 1;
+        let name = r.to_string_lossy();
+        (top && name.ends_with(".md")) || name.starts_with("docs/") || name.starts_with("examples/")
+    };
+    let files: Vec<PathBuf> = repository_files()
+        .into_iter()
+        .filter(|p| user_doc(p))
+        .collect();
+    assert!(files.len() >= 10, "only {} user documents", files.len());
+    let mut hits = Vec::new();
+    for f in &files {
+        let Some(t) = text(f) else { continue };
+        for (n, line) in t.lines().enumerate() {
+            let lower = line.to_lowercase();
+            let words: Vec<&str> = line
+                .split(|c: char| !c.is_alphanumeric() && c != '\'')
+                .collect();
+            let issue_number = lower
+                .split("issue ")
+                .skip(1)
+                .any(|r| r.starts_with(|c: char| c.is_ascii_digit()));
+            let first_person = words
+                .iter()
+                .any(|w| matches!(*w, "I" | "I'm" | "I've" | "I'll"));
+            if issue_number || first_person || lower.contains("time budget") {
+                hits.push(format!("{}:{}: {line}", f.display(), n + 1));
+            }
+        }
+    }
+    assert!(
+        hits.is_empty(),
+        "development notes in user documents:\n{}",
+        hits.join("\n")
+    );
+}

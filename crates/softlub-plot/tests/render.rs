@@ -169,10 +169,7 @@ fn no_label_or_legend_covers_another_label_or_data() {
             if a.kind == Kind::Title {
                 continue;
             }
-            let (cx, cy) = (
-                0.5 * (a.bbox.x0 + a.bbox.x1),
-                0.5 * (a.bbox.y0 + a.bbox.y1),
-            );
+            let (cx, cy) = (0.5 * (a.bbox.x0 + a.bbox.x1), 0.5 * (a.bbox.y0 + a.bbox.y1));
             let cell = cells
                 .iter()
                 .find(|c| c.x0 <= cx && cx <= c.x1 && c.y0 <= cy && cy <= c.y1)
@@ -380,19 +377,65 @@ fn figure_csv_equals_the_runs_samples() {
         .map(|s| (s.t, s.state.delta))
         .collect();
     assert_eq!(mine, samples);
-    // Every curve of every figure is in its CSV, point for point.
+    // Every curve of every figure is in its CSV, point for point, in the
+    // order drawn: a curve's finite points inside its panel's range (a
+    // stopped curve whose value diverges at the stop: its points up to the
+    // cut, then the point where it leaves the plot, on its last segment);
+    // a marker set's points as they are.
     for (name, f) in all() {
         let rows = data::rows(name, f);
-        let curves: usize = f
-            .panels
-            .iter()
-            .map(|p| p.curves.len() + p.markers.len())
-            .sum();
-        let series: std::collections::HashSet<_> = rows
-            .iter()
-            .map(|r| (&r.panel, &r.series, &r.model))
-            .collect();
-        assert!(series.len() <= curves && !series.is_empty(), "{name}");
+        assert_eq!(
+            data::parse_csv(&data::csv(name, f).unwrap()).unwrap(),
+            rows,
+            "{name}: CSV round trip"
+        );
+        let mut at = 0;
+        for (i, p) in f.panels.iter().enumerate() {
+            let letter = data::panel_letter(i);
+            let inside = |x: f64| p.x_range.is_none_or(|(a, b)| x >= a && x <= b);
+            for c in &p.curves {
+                let want: Vec<(f64, f64)> = c
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite() && inside(*x))
+                    .collect();
+                let mine: Vec<(f64, f64)> = rows[at..]
+                    .iter()
+                    .take(want.len())
+                    .take_while(|r| {
+                        r.panel == letter && r.series == c.series && r.model == c.model.name()
+                    })
+                    .map(|r| (r.t, r.value))
+                    .collect();
+                at += mine.len();
+                if c.end.is_none() || mine.len() == want.len() && mine == want {
+                    assert_eq!(mine, want, "{name} ({letter}) {}", c.series);
+                    continue;
+                }
+                // Cut at a diverging stop: a prefix, then one point on the
+                // next segment.
+                let n = mine.len();
+                assert!(n >= 2 && n <= want.len(), "{name} ({letter}) {}", c.series);
+                assert_eq!(
+                    mine[..n - 1],
+                    want[..n - 1],
+                    "{name} ({letter}) {}",
+                    c.series
+                );
+                let ((x0, _), (x1, _), (x, _)) = (want[n - 2], want[n - 1], mine[n - 1]);
+                assert!(x >= x0 && x <= x1, "{name} ({letter}) {}: {x}", c.series);
+            }
+            for m in &p.markers {
+                let mine: Vec<(f64, f64)> = rows[at..at + m.points.len()]
+                    .iter()
+                    .map(|r| (r.t, r.value))
+                    .collect();
+                assert_eq!(mine, m.points, "{name} ({letter}) {}", m.series);
+                at += m.points.len();
+            }
+        }
+        assert_eq!(at, rows.len(), "{name}: rows that are no curve's");
         assert!(
             rows.iter().all(|r| r.t.is_finite() && r.value.is_finite()),
             "{name}"
@@ -434,7 +477,10 @@ fn a_run_that_stops_early_gets_a_zoom_row() {
             // The zoom ends 8-20 % past the stop: the stop is visible.
             let (a, b) = zoom.x_range.unwrap();
             assert_eq!(a, 0.0);
-            assert!(b > 1.08 * t_stop && b < 1.2 * t_stop, "{name}: {b} {t_stop}");
+            assert!(
+                b > 1.08 * t_stop && b < 1.2 * t_stop,
+                "{name}: {b} {t_stop}"
+            );
             assert!(zoom.title.contains("to $T$ ="), "{}", zoom.title);
             // In the layout, the stopped curve spans most of the zoom's plot
             // area, and a few per cent of the long panel's.
