@@ -290,7 +290,8 @@ fn is_number(word: &str) -> bool {
 
 /// The unbreakable pieces of markup: words split at spaces outside
 /// `$...$`, with a number or a relation sign kept on the word before it
-/// ("paper ≈ 0.79", "$T$ = 6.366" never break).
+/// ("paper ≈ 0.79", "$T$ = 6.366" never break), and "Eq." on the name after
+/// it ("Eq. (tresh)").
 fn chunks(markup: &str) -> Vec<String> {
     let mut words: Vec<String> = Vec::new();
     let mut cur = String::new();
@@ -310,7 +311,8 @@ fn chunks(markup: &str) -> Vec<String> {
     let mut glue_next = false;
     for word in words {
         let glue = glue_next || is_relation(&word) || is_number(&word);
-        glue_next = is_relation(&word);
+        // "Eq. (tresh)": an equation's name stays with its label too.
+        glue_next = is_relation(&word) || word == "Eq." || word == "Eqs.";
         match out.last_mut() {
             Some(last) if glue => {
                 last.push(' ');
@@ -1036,7 +1038,10 @@ fn legend(
     } else {
         let y = a.y1 + TICK_LEN + TICK * 1.4 + AXIS * 1.5 + 2.0;
         let x0 = legend_x0(pl.m.left);
-        ((cx + x0, y), flow(&pl.entries, legend_width(cell_w, pl.m.left)).0)
+        (
+            (cx + x0, y),
+            flow(&pl.entries, legend_width(cell_w, pl.m.left)).0,
+        )
     };
     let mut bbox: Option<BBox> = None;
     for (e, (row, dx)) in pl.entries.iter().zip(&pos) {
@@ -1131,15 +1136,16 @@ mod tests {
             assert_eq!(lines.join(" "), e);
             for l in &lines {
                 assert!(!is_number(l) && !is_relation(l), "{w}: {lines:?}");
-                assert!(
-                    !l.starts_with("= ") && !l.ends_with(" ="),
-                    "{w}: {lines:?}"
-                );
+                assert!(!l.starts_with("= ") && !l.ends_with(" ="), "{w}: {lines:?}");
             }
-            assert!(lines.iter().any(|l| l.ends_with("$T$ = 6.366")), "{lines:?}");
+            assert!(
+                lines.iter().any(|l| l.ends_with("$T$ = 6.366")),
+                "{lines:?}"
+            );
             w -= 7.0;
         }
         assert_eq!(chunks("paper ≈ 0.79"), vec!["paper ≈ 0.79"]);
+        assert_eq!(chunks("$U_c$, Eq. (tresh)"), vec!["$U_c$,", "Eq. (tresh)"]);
         assert_eq!(
             chunks(r"$\Delta_{c1}$ 0.6198 and −2.5"),
             vec![r"$\Delta_{c1}$ 0.6198", "and −2.5"]
