@@ -1,7 +1,7 @@
 //! The command-line contract of `softlub run` and `softlub predict` (issue 2).
 
 mod common;
-use common::{json, softlub};
+use common::{fails, json, softlub};
 use serde_json::Value;
 use std::process::Command;
 
@@ -433,4 +433,14 @@ fn full_rtol_is_the_full_models_tolerance() {
     assert!(text.contains(&n), "{n}");
     let l = format!("X - X_G (default {})", softlub::full::DEFAULT_HALF_WIDTH);
     assert!(text.contains(&l), "{l}");
+    let e = fails(&[
+        "run",
+        "--preset",
+        "fig2",
+        "--model",
+        "full",
+        "--full-rtol",
+        "1",
+    ]);
+    assert!(e.contains("invalid full_rtol = 1"), "{e}");
 }

@@ -177,9 +177,7 @@ impl FullOptions {
             g > 0.0 && g < 1.0
         })?;
         if let Some(r) = self.rtol {
-            check("full_rtol", r, "[1e-13, 1e-2]", |r| {
-                (1e-13..=1e-2).contains(&r)
-            })?;
+            check("rtol", r, "[1e-13, 1e-2]", |r| (1e-13..=1e-2).contains(&r))?;
         }
         if let Some(a) = self.atol {
             check("atol", a, "(0, inf)", |a| a > 0.0)?;

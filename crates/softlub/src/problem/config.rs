@@ -325,6 +325,12 @@ impl RunConfig {
                 model.name()
             )));
         }
+        if let Some(r) = self.full_rtol {
+            // named by its config key (FullOptions calls it rtol)
+            crate::error::check("full_rtol", r, "[1e-13, 1e-2]", |r| {
+                (1e-13..=1e-2).contains(&r)
+            })?;
+        }
         let fd = FullOptions::default();
         let full = FullOptions {
             n_grid: self.n_grid.unwrap_or(fd.n_grid),
