@@ -265,7 +265,9 @@ fn user_documents_hold_no_development_notes() {
         let Some(t) = text(f) else { continue };
         for (n, line) in t.lines().enumerate() {
             let lower = line.to_lowercase();
-            let words: Vec<&str> = line
+            // prose only: code spans (`c I - J_v`, the identity I) are not words
+            let prose: String = line.split('`').step_by(2).collect::<Vec<_>>().join(" ");
+            let words: Vec<&str> = prose
                 .split(|c: char| !c.is_alphanumeric() && c != '\'')
                 .collect();
             let issue_number = lower
