@@ -361,6 +361,26 @@ fn forces_wall_laws_and_torque_free_spin() {
     assert!(err.contains("model = full"), "{err}");
 }
 
+/// `run --json` of Fig. 2 on the full model (N = 101) to T = 2, with `extra` flags.
+fn fig2_full_to_t2(extra: &[&str]) -> Value {
+    let mut args = vec![
+        "run",
+        "--preset",
+        "fig2",
+        "--model",
+        "full",
+        "--n-grid",
+        "101",
+        "--t-end",
+        "2",
+        "--samples",
+        "3",
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    json(&args)
+}
+
 /// `run --model full --wall LAW` integrates on that wall and says so.
 #[test]
 fn run_full_model_on_a_kelvin_voigt_wall() {
@@ -369,24 +389,9 @@ fn run_full_model_on_a_kelvin_voigt_wall() {
     // doubling tau doubles the difference, to O(tau^2)). At tau = 0.05 the
     // lag is no longer small (Delta(2) = -0.246 against -0.131).
     let delta_at_2 = |wall: &[&str]| {
-        let mut args = vec![
-            "run",
-            "--preset",
-            "fig2",
-            "--model",
-            "full",
-            "--n-grid",
-            "101",
-            "--t-end",
-            "2",
-            "--samples",
-            "3",
-            "--full-rtol",
-            "1e-7",
-            "--json",
-        ];
-        args.extend_from_slice(wall);
-        let v = json(&args);
+        let mut extra = vec!["--full-rtol", "1e-7"];
+        extra.extend_from_slice(wall);
+        let v = fig2_full_to_t2(&extra);
         assert_eq!(v["stop"]["reason"], "end_time", "{wall:?}");
         v["final"]["delta"].as_f64().unwrap()
     };
@@ -409,24 +414,7 @@ fn run_full_model_on_a_kelvin_voigt_wall() {
 /// defaults.
 #[test]
 fn full_rtol_is_the_full_models_tolerance() {
-    let steps = |extra: &[&str]| {
-        let mut args = vec![
-            "run",
-            "--preset",
-            "fig2",
-            "--model",
-            "full",
-            "--n-grid",
-            "101",
-            "--t-end",
-            "2",
-            "--samples",
-            "3",
-            "--json",
-        ];
-        args.extend_from_slice(extra);
-        json(&args)["stats"]["steps"].as_u64().unwrap()
-    };
+    let steps = |extra: &[&str]| fig2_full_to_t2(extra)["stats"]["steps"].as_u64().unwrap();
     assert!(steps(&["--full-rtol", "1e-8"]) > 2 * steps(&[]));
     let (_, text, _) = softlub(&["run", "--help"]);
     let n = format!("grid nodes (default {})", softlub::full::DEFAULT_N_GRID);
