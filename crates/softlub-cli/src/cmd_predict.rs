@@ -71,8 +71,7 @@ pub fn run(a: &PredictArgs) -> Result<()> {
         "closed forms only, nothing is integrated",
     )?;
     let setup = a.params.setup()?;
-    let x_dot = setup.initial.state().x_g_dot;
-    let pr = Predictions::new(&setup.params, x_dot);
+    let pr = setup.predictions();
     if a.json {
         let out = serde_json::to_value(setup.predict_summary())?;
         println!("{}", serde_json::to_string_pretty(&out)?);

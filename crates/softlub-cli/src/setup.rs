@@ -228,8 +228,6 @@ fn check_effective(flags: &RunConfig, model: ModelKind) -> Result<()> {
             "half_width",
             "initial_pressure",
             "full_rtol",
-            "wall",
-            "tau",
             "tau_p",
             "phi",
             "beta_m",
@@ -238,6 +236,15 @@ fn check_effective(flags: &RunConfig, model: ModelKind) -> Result<()> {
         .find(|k| given.contains(k))
         {
             bail!("{k} applies to model = full only; drop it or add model = full");
+        }
+        // the asymptotic model also takes the incompressible wall (the
+        // library names the laws each model takes)
+        if model != ModelKind::Asymptotic {
+            if let Some(k) = ["wall", "tau"].into_iter().find(|k| given.contains(k)) {
+                bail!(
+                    "{k} applies to model = full or asymptotic only; drop it or choose one of them"
+                );
+            }
         }
     }
     if model == ModelKind::Rigid && flags.kappa.is_some() {

@@ -356,9 +356,12 @@ fn forces_wall_laws_and_torque_free_spin() {
     let (code, _, err) = softlub(&["forces", "--tau", "1"]);
     assert_ne!(code, 0);
     assert!(err.contains("tau applies to wall = kelvin-voigt"), "{err}");
-    let (code, _, err) = softlub(&["run", "--wall", "incompressible"]);
-    assert_ne!(code, 0);
-    assert!(err.contains("model = full"), "{err}");
+    // the Kelvin-Voigt wall has no asymptotic model, the rigid model no wall
+    for m in ["asymptotic", "rigid"] {
+        let (code, _, err) = softlub(&["run", "--model", m, "--wall", "kelvin-voigt"]);
+        assert_ne!(code, 0);
+        assert!(err.contains("model = full"), "{m}: {err}");
+    }
 }
 
 /// `run --json` of Fig. 2 on the full model (N = 101) to T = 2, with `extra` flags.
@@ -431,4 +434,65 @@ fn full_rtol_is_the_full_models_tolerance() {
         "1",
     ]);
     assert!(e.contains("invalid full_rtol = 1"), "{e}");
+}
+
+/// `run --model asymptotic --wall incompressible` integrates the layer's
+/// asymptotic model and reports that wall's closed forms
+/// (docs/wall-laws.md: `U_c = sqrt(7 cos(alpha) / 5)`,
+/// `Delta_c1 = ((21/8) kappa xi)^(2/9)`); the other ODE models refuse it.
+#[test]
+fn asymptotic_model_on_an_incompressible_wall() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "run",
+            "--preset",
+            "fig2",
+            "--model",
+            "asymptotic",
+            "--t-end",
+            "5",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        json(&args)
+    };
+    let w = run(&[]);
+    let v = run(&["--wall", "incompressible"]);
+    assert_eq!(v["wall"], "incompressible");
+    assert!(w.get("wall").is_none(), "no wall key for the paper's wall");
+    let alpha = v["params"]["alpha"].as_f64().unwrap();
+    let (kappa, xi) = (
+        v["params"]["kappa"].as_f64().unwrap(),
+        v["params"]["xi"].as_f64().unwrap(),
+    );
+    let u_c = v["predictions"]["u_c"].as_f64().unwrap();
+    assert!(
+        (u_c - (7.0 * alpha.cos() / 5.0).sqrt()).abs() < 1e-12,
+        "{u_c}"
+    );
+    let normal = v["singular_heights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|h| h["block"] == "normal")
+        .unwrap()["height"]
+        .as_f64()
+        .unwrap();
+    assert!((normal - (21.0 / 8.0 * kappa * xi).powf(2.0 / 9.0)).abs() < 1e-12);
+    // a different trajectory from the Winkler wall's
+    let (dw, dv) = (
+        w["final"]["delta"].as_f64().unwrap(),
+        v["final"]["delta"].as_f64().unwrap(),
+    );
+    assert!((dw - dv).abs() > 1e-3, "{dw} {dv}");
+    let err = fails(&[
+        "run",
+        "--preset",
+        "fig2",
+        "--model",
+        "order-reduced",
+        "--wall",
+        "incompressible",
+    ]);
+    assert!(err.contains("needs model = full or asymptotic"), "{err}");
 }

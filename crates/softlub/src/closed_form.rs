@@ -3,9 +3,14 @@
 //! All functions take validated [`Params`]; none returns NaN: where a formula
 //! does not apply (e.g. a horizontal wall has no terminal sliding state) the
 //! result is `None`.
+//!
+//! The functions are the paper's (the Winkler wall); each `*_on` form takes
+//! the wall's coefficients ([`Coefficients::on_wall`]) and gives the same
+//! result for the thin incompressible layer (docs/wall-laws.md), whose
+//! O(kappa) terms are one power of `Delta` steeper (`q = 9/2` for `7/2`).
 
 use crate::format::Num;
-use crate::geometry::CYLINDER;
+use crate::geometry::{Coefficients, CYLINDER};
 use crate::model::SingularHeight;
 use crate::params::Params;
 use crate::solve::Block;
@@ -16,12 +21,17 @@ use serde::Serialize;
 ///
 /// `None` for a vertical wall (cos alpha = 0) or a rigid wall (kappa = 0).
 pub fn delta_eq(p: &Params, u: f64) -> Option<f64> {
+    delta_eq_on(&CYLINDER, p, u)
+}
+
+/// [`delta_eq`] on the wall `g`: `(N kappa xi u^2 / cos(alpha))^(1/q)`.
+pub fn delta_eq_on(g: &Coefficients, p: &Params, u: f64) -> Option<f64> {
     let c = p.alpha().cos();
     if c <= 1e-15 || p.kappa() == 0.0 || !u.is_finite() {
         return None;
     }
-    // The soft lift N kappa xi u^2 / Delta^(7/2) balances the weight cos(alpha).
-    Some((CYLINDER.normal_lift * p.kappa() * p.xi() * u * u / c).powf(2.0 / 7.0))
+    // The soft lift N kappa xi u^2 / Delta^q balances the weight cos(alpha).
+    Some((g.normal_lift * p.kappa() * p.xi() * u * u / c).powf(1.0 / g.q()))
 }
 
 /// Threshold sliding speed of the sedimentation–sliding transition, Eq. (tresh):
@@ -34,8 +44,14 @@ pub fn u_c(p: &Params) -> f64 {
 /// not depend on xi, kappa or eps. Zero for `alpha >= pi/2` (no normal
 /// weight, no sedimentation to escape).
 pub fn u_c_at_angle(alpha: f64) -> f64 {
+    u_c_on(&CYLINDER, alpha)
+}
+
+/// [`u_c_at_angle`] on the wall `g`: `sqrt(Mz cos(alpha) / N)`
+/// (`sqrt(7 cos(alpha) / 5)` on the incompressible layer).
+pub fn u_c_on(g: &Coefficients, alpha: f64) -> f64 {
     // Delta_eq(U_c) = Delta_c1: N U_c^2 / cos(alpha) = Mz.
-    (CYLINDER.normal_mass / CYLINDER.normal_lift).sqrt() * alpha.cos().max(0.0).sqrt()
+    (g.normal_mass / g.normal_lift).sqrt() * alpha.cos().max(0.0).sqrt()
 }
 
 /// Effective normal mass of Eq. (tdirect),
@@ -48,7 +64,12 @@ pub fn m_z(p: &Params, delta: f64) -> f64 {
 /// The paper's first critical height, Eq. (crit): `Delta_c1 = (15 kappa xi / 8)^(2/7)`,
 /// the zero of [`m_z`]. Zero for a rigid wall.
 pub fn delta_c1(p: &Params) -> f64 {
-    (CYLINDER.normal_mass * p.kappa() * p.xi()).powf(2.0 / 7.0)
+    delta_c1_on(&CYLINDER, p)
+}
+
+/// [`delta_c1`] on the wall `g`: `(Mz kappa xi)^(1/q)`.
+pub fn delta_c1_on(g: &Coefficients, p: &Params) -> f64 {
+    (g.normal_mass * p.kappa() * p.xi()).powf(1.0 / g.q())
 }
 
 /// The normal equation of (tdirect) linearised about a sliding height `Delta`
@@ -66,10 +87,21 @@ pub struct NormalMode {
 
 /// The linearised normal mode at height `delta` (see [`NormalMode`]).
 pub fn normal_mode(p: &Params, delta: f64) -> NormalMode {
+    normal_mode_on(&CYLINDER, p, delta)
+}
+
+/// [`normal_mode`] on the wall `g`: mass `1 - Mz kappa xi / Delta^q`,
+/// stiffness `q cos(alpha) / Delta` (the lift falls like `Delta^(-q)`).
+pub fn normal_mode_on(g: &Coefficients, p: &Params, delta: f64) -> NormalMode {
+    let mass = if g == &CYLINDER {
+        m_z(p, delta)
+    } else {
+        1.0 - g.normal_mass * p.kappa() * p.xi() / delta.powf(g.q())
+    };
     NormalMode {
-        mass: m_z(p, delta),
+        mass,
         damping: p.xi() / delta.powf(1.5),
-        stiffness: 3.5 * p.alpha().cos() / delta,
+        stiffness: g.q() * p.alpha().cos() / delta,
     }
 }
 
@@ -111,29 +143,35 @@ impl NormalMode {
 ///
 /// `None` when there is no steady sliding state (alpha = 0, alpha = pi/2, or kappa = 0).
 pub fn u_inf(p: &Params) -> Option<f64> {
-    steady_sliding(p).map(|(u, _)| u)
+    steady_sliding(&CYLINDER, p).map(|(u, _)| u)
 }
 
 /// Terminal sliding height, Eq. (ssh):
 /// `Delta_inf = 3^(4/5)/4 kappa^(2/5) sin^(4/5)(alpha) / (xi^(2/5) eps^(2/5) cos^(2/5)(alpha))`.
 pub fn delta_inf(p: &Params) -> Option<f64> {
-    steady_sliding(p).map(|(_, d)| d)
+    steady_sliding(&CYLINDER, p).map(|(_, d)| d)
+}
+
+/// The terminal sliding state `(U_inf, Delta_inf)` on the wall `g` (for the
+/// incompressible layer `Delta_inf^(7/2) = 135 kappa sin^2(alpha) / (64 eps xi cos(alpha))`).
+pub fn steady_sliding_on(g: &Coefficients, p: &Params) -> Option<(f64, f64)> {
+    steady_sliding(g, p)
 }
 
 /// The steady sliding state `(U_inf, Delta_inf)` of Eq. (tdirect) without
 /// spin: the drag `T eps xi U / sqrt(Delta)` balances the drive
 /// `sqrt(eps/2) sin(alpha)`, so `U = A sqrt(Delta)`, and the soft lift
 /// `N kappa xi U^2 / Delta^(7/2)` balances the weight `cos(alpha)`, so
-/// `Delta^(5/2) = N kappa xi A^2 / cos(alpha)` (coefficients of
-/// [`CYLINDER`]; for the cylinder these are Eqs. (ssv) and (ssh)).
-fn steady_sliding(p: &Params) -> Option<(f64, f64)> {
+/// `Delta^(q-1) = N kappa xi A^2 / cos(alpha)` (coefficients of `g`; for
+/// the paper's cylinder these are Eqs. (ssv) and (ssh)).
+fn steady_sliding(g: &Coefficients, p: &Params) -> Option<(f64, f64)> {
     let (s, c) = p.alpha().sin_cos();
     if s <= 0.0 || c <= 1e-15 || p.kappa() == 0.0 {
         return None;
     }
     let (k, xi, eps) = (p.kappa(), p.xi(), p.epsilon());
-    let a = (eps / 2.0).sqrt() * s / (CYLINDER.sliding_drag * eps * xi);
-    let d = (CYLINDER.normal_lift * k * xi * a * a / c).powf(0.4);
+    let a = (eps / 2.0).sqrt() * s / (g.sliding_drag * eps * xi);
+    let d = (g.normal_lift * k * xi * a * a / c).powf(1.0 / (g.q() - 1.0));
     Some((a * d.sqrt(), d))
 }
 
@@ -150,18 +188,25 @@ pub fn u_inf_lubrication_bound(p: &Params) -> Option<f64> {
 /// normal block `Delta_c1 = (15 kappa xi / 8)^(2/7)`, tangential block
 /// `Delta_t = (kappa eps xi / 4)^(2/5)`. Empty for kappa = 0.
 pub fn singular_heights(p: &Params) -> Vec<SingularHeight> {
+    singular_heights_on(&CYLINDER, p)
+}
+
+/// [`singular_heights`] on the wall `g`: `(Mz kappa xi)^(1/q)` and
+/// `(3 Ma kappa eps xi)^(1/(q-1))`.
+pub fn singular_heights_on(g: &Coefficients, p: &Params) -> Vec<SingularHeight> {
     if p.kappa() == 0.0 {
         return Vec::new();
     }
     let mut v = vec![
         SingularHeight {
             block: Block::Normal,
-            height: delta_c1(p),
+            height: delta_c1_on(g, p),
         },
         SingularHeight {
             block: Block::Tangential,
             // 1 - 3a = 0.
-            height: (3.0 * CYLINDER.tangential_mass * p.kappa() * p.epsilon() * p.xi()).powf(0.4),
+            height: (3.0 * g.tangential_mass * p.kappa() * p.epsilon() * p.xi())
+                .powf(1.0 / (g.q() - 1.0)),
         },
     ];
     v.sort_by(|a, b| b.height.total_cmp(&a.height));
@@ -183,11 +228,19 @@ pub struct PaperCriticalHeights {
 
 /// Eq. (crit) as printed.
 pub fn paper_critical_heights(p: &Params) -> PaperCriticalHeights {
+    paper_critical_heights_on(&CYLINDER, p)
+}
+
+/// The heights of Eq. (crit) on the wall `g`: the zero of `m_z` and the
+/// zeros of the tangential block's diagonal entries, `(Ma kappa eps xi)^(1/(q-1))`
+/// and `(2 Ma kappa eps xi)^(1/(q-1))`.
+pub fn paper_critical_heights_on(g: &Coefficients, p: &Params) -> PaperCriticalHeights {
     let (k, xi, e) = (p.kappa(), p.xi(), p.epsilon());
+    let x = 1.0 / (g.q() - 1.0);
     PaperCriticalHeights {
-        delta_c1: delta_c1(p),
-        delta_c2: (CYLINDER.tangential_mass * e * k * xi).powf(0.4),
-        delta_c3: (2.0 * CYLINDER.tangential_mass * e * k * xi).powf(0.4),
+        delta_c1: delta_c1_on(g, p),
+        delta_c2: (g.tangential_mass * e * k * xi).powf(x),
+        delta_c3: (2.0 * g.tangential_mass * e * k * xi).powf(x),
     }
 }
 
@@ -212,11 +265,16 @@ pub struct OscillationPeriod {
 
 /// Oscillation period estimates at sliding height `delta_eq`.
 pub fn oscillation_period(p: &Params, delta_eq: f64) -> OscillationPeriod {
+    oscillation_period_on(&CYLINDER, p, delta_eq)
+}
+
+/// [`oscillation_period`] on the wall `g` (its normal mode, [`normal_mode_on`]).
+pub fn oscillation_period_on(g: &Coefficients, p: &Params, delta_eq: f64) -> OscillationPeriod {
     let c = p.alpha().cos();
     let scaling = 2.0 * std::f64::consts::PI * (delta_eq / c).sqrt();
     OscillationPeriod {
         scaling,
-        linear: normal_mode(p, delta_eq).period(),
+        linear: normal_mode_on(g, p, delta_eq).period(),
     }
 }
 
@@ -243,23 +301,33 @@ pub struct Predictions {
     pub paper_critical_heights: PaperCriticalHeights,
     /// Section IV B bound on `U_inf` for lubrication to hold.
     pub u_inf_lubrication_bound: Option<f64>,
+    /// The wall's coefficients the forms were evaluated with.
+    #[serde(skip)]
+    pub wall: &'static Coefficients,
 }
 
 impl Predictions {
     /// Evaluate every closed form; `sliding_speed` is used for Eq. (splan).
     pub fn new(p: &Params, sliding_speed: f64) -> Self {
-        let de = delta_eq(p, sliding_speed);
+        Self::on(&CYLINDER, p, sliding_speed)
+    }
+
+    /// Every closed form on the wall `g` ([`Coefficients::on_wall`]).
+    pub fn on(g: &'static Coefficients, p: &Params, sliding_speed: f64) -> Self {
+        let de = delta_eq_on(g, p, sliding_speed);
+        let steady = steady_sliding(g, p);
         Self {
             delta_eq: de,
             sliding_speed,
-            u_c: u_c(p),
-            u_inf: u_inf(p),
-            delta_inf: delta_inf(p),
+            u_c: u_c_on(g, p.alpha()),
+            u_inf: steady.map(|(u, _)| u),
+            delta_inf: steady.map(|(_, d)| d),
             decay_time: de.map(|d| decay_time(p, d)),
-            oscillation_period: de.map(|d| oscillation_period(p, d)),
-            singular_heights: singular_heights(p),
-            paper_critical_heights: paper_critical_heights(p),
+            oscillation_period: de.map(|d| oscillation_period_on(g, p, d)),
+            singular_heights: singular_heights_on(g, p),
+            paper_critical_heights: paper_critical_heights_on(g, p),
             u_inf_lubrication_bound: u_inf_lubrication_bound(p),
+            wall: g,
         }
     }
 
@@ -276,7 +344,7 @@ impl Predictions {
         let pc = &self.paper_critical_heights;
         let u = self.sliding_speed;
         let row = |key, value, what: String| Entry { key, value, what };
-        vec![
+        let mut rows = vec![
             row(
                 "sliding_speed",
                 Some(u),
@@ -343,7 +411,19 @@ impl Predictions {
                 self.u_inf_lubrication_bound,
                 "largest U_inf for which lubrication holds (section IV B)".into(),
             ),
-        ]
+        ];
+        if self.wall != &CYLINDER {
+            // the same balances on another wall: not the paper's printed forms
+            for r in &mut rows {
+                if r.what.contains("Eq. (") || r.key == "singular_height_tangential" {
+                    r.what = format!(
+                        "{} (on this wall)",
+                        r.what.replace(", (kappa eps xi/4)^(2/5)", "")
+                    );
+                }
+            }
+        }
+        rows
     }
 }
 

@@ -34,6 +34,30 @@ pub fn max_abs_p0(state: &State) -> f64 {
     f(s1).max(f(s2))
 }
 
+/// `P0_XX`, the curvature of the rigid-wall pressure (the deflection of a
+/// thin incompressible layer is `-kappa P0_XX`): with `A = 3 Delta'`,
+/// `B = 2 (Theta' - X_G')`, `P0_ss = (A + B s)(4/h^3 - 24 s^2/h^4) + 8 B s/h^3`.
+pub fn p0_xx(state: &State, x: f64) -> f64 {
+    let s = x - state.x_g;
+    let h = state.delta + s * s;
+    let (a, b) = (
+        3.0 * state.delta_dot,
+        2.0 * (state.theta_dot - state.x_g_dot),
+    );
+    let h3 = h * h * h;
+    (a + b * s) * (4.0 / h3 - 24.0 * s * s / (h3 * h)) + 8.0 * b * s / h3
+}
+
+/// `max_X |P0_XX(X)|`, sampled at 801 points over `|X - X_G| <= 4 sqrt(Delta)`
+/// (the extrema lie within `2 sqrt(Delta)`; the sample spacing
+/// `sqrt(Delta)/100` gives the maximum to about 1e-4 relative).
+pub fn max_abs_p0_xx(state: &State) -> f64 {
+    let w = 4.0 * state.delta.sqrt();
+    (0..=800)
+        .map(|i| p0_xx(state, state.x_g + w * (i as f64 / 400.0 - 1.0)).abs())
+        .fold(0.0, f64::max)
+}
+
 /// Validity diagnostics at one state (docs/theory.md §11).
 pub fn diagnostics(params: &Params, state: &State) -> Diagnostics {
     let d = state.delta;
@@ -47,6 +71,33 @@ pub fn diagnostics(params: &Params, state: &State) -> Diagnostics {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The closed-form curvature equals central differences of `p0`, and its
+    /// sampled maximum a fine scan.
+    #[test]
+    fn p0_xx_is_the_curvature_of_p0() {
+        let st = State {
+            delta: 0.7,
+            x_g: 0.3,
+            delta_dot: -0.3,
+            x_g_dot: 1.2,
+            theta_dot: 0.4,
+            ..State::default()
+        };
+        let h = 1e-4;
+        for x in [-1.0, 0.1, 0.3, 0.55, 2.0] {
+            let fd = (p0(&st, x + h) - 2.0 * p0(&st, x) + p0(&st, x - h)) / (h * h);
+            let ex = p0_xx(&st, x);
+            assert!(
+                (fd - ex).abs() < 1e-6 * ex.abs().max(1.0),
+                "{x}: {fd} vs {ex}"
+            );
+        }
+        let fine = (-400_000..=400_000)
+            .map(|i| p0_xx(&st, 0.3 + i as f64 * 1e-5).abs())
+            .fold(0.0, f64::max);
+        assert!((max_abs_p0_xx(&st) - fine).abs() < 1e-4 * fine);
+    }
 
     /// The closed-form maximum equals a brute-force scan.
     #[test]

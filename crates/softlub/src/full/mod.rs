@@ -45,7 +45,7 @@ mod forces;
 mod grid;
 mod rosenbrock;
 mod solver;
-mod steady;
+pub(crate) mod steady;
 mod steady_problem;
 mod thin_film;
 mod torque_free;

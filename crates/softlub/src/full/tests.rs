@@ -245,6 +245,187 @@ fn dynamics_agree_with_tdirect_to_second_order() {
     }
 }
 
+/// The same on the thin incompressible layer: the full model with
+/// `wall = incompressible` and the asymptotic model on that wall
+/// ([`crate::geometry::CYLINDER_INCOMPRESSIBLE`], docs/wall-laws.md) agree to
+/// O(kappa^2), for a cylinder sliding without spin. The layer's O(kappa)
+/// terms are larger than Winkler's (its lift at `Delta = 1` is 7.5 times
+/// larger) and so are its O(kappa^2) ones: at kappa = 1e-3 the difference is
+/// 11 % of the O(kappa) change in `Delta` and 14 % in `Delta'` (ratios 3.7,
+/// 3.7, 4.0, 4.5 for `Delta`, `Delta'`, `X_G'`, `Theta'`). The grid is finer
+/// than Winkler's test: the discrete `P_XX` leaves an O(kappa / N^2) error
+/// that at N = 201 lowers the ratios to 3.3-4.0.
+#[test]
+fn incompressible_dynamics_agree_with_its_asymptotic_model_to_second_order() {
+    use crate::model::Asymptotic;
+    let s = State {
+        delta: 1.0,
+        x_g_dot: 1.0,
+        ..State::default()
+    };
+    let t_end = 1.0;
+    let full = |p: &Params| {
+        let opts = SolveOptions {
+            t_end,
+            output: Output::EndsOnly,
+            ..SolveOptions::default()
+        };
+        let fo = FullOptions {
+            n_grid: 401,
+            half_width: 40.0,
+            initial_pressure: InitialPressure::QuasiStatic,
+            rtol: Some(1e-10),
+            atol: Some(1e-12),
+            wall: WallLaw::Incompressible,
+            ..FullOptions::default()
+        };
+        run(p, InitialState::new(s).unwrap(), &opts, &fo)
+            .unwrap()
+            .trajectory
+            .stop
+            .state
+            .to_array()
+    };
+    let asymptotic = |p: &Params| {
+        let opts = SolveOptions {
+            t_end,
+            rtol: 1e-12,
+            atol: 1e-14,
+            output: Output::EndsOnly,
+            ..SolveOptions::default()
+        };
+        let m = Asymptotic::on(*p, &crate::geometry::CYLINDER_INCOMPRESSIBLE);
+        let r = crate::solve::run(&m, InitialState::new(s).unwrap(), &opts).unwrap();
+        assert_eq!(r.trajectory.stop.reason.name(), "end_time");
+        r.trajectory.stop.state.to_array()
+    };
+    let p0 = Params::new(FRAC_PI_4, 1.0, 0.0, 0.1).unwrap();
+    let (full0, rig) = (full(&p0), asymptotic(&p0));
+    let mut errs = [[0.0; 6]; 2];
+    let mut changes = [[0.0; 6]; 2];
+    for (j, kappa) in [0.001, 0.0005].into_iter().enumerate() {
+        let p = p0.with_kappa(kappa).unwrap();
+        let (fk, ak) = (full(&p), asymptotic(&p));
+        for i in [0, 3, 4, 5] {
+            errs[j][i] = ((fk[i] - full0[i]) - (ak[i] - rig[i])).abs();
+            changes[j][i] = (ak[i] - rig[i]).abs();
+        }
+    }
+    for i in [0, 3, 4, 5] {
+        let ratio = errs[0][i] / errs[1][i];
+        eprintln!(
+            "incompressible comparison, component {i}: O(kappa) change {:.3e}, errors {:.3e} {:.3e}, ratio {ratio:.3}",
+            changes[0][i], errs[0][i], errs[1][i]
+        );
+        assert!(errs[0][i] < 0.15 * changes[0][i], "component {i}");
+        assert!(
+            (ratio - 4.0).abs() < 0.8,
+            "component {i}: error ratio {ratio}"
+        );
+    }
+}
+
+/// On a Kelvin–Voigt wall: the full model against the small-`tau`
+/// asymptotic model ([`crate::model::KelvinVoigtAsymptotic`]).
+///
+/// The full model starts with the wall's static deflection `kappa P0`,
+/// not on the lagged slow manifold `kappa (P0 - tau P0_T)` the asymptotic
+/// model describes; the deflection relaxes to it in a time `tau`, and that
+/// initial layer shifts the trajectory at O(kappa tau). The comparison
+/// therefore starts the asymptotic models from the full model's state at
+/// `T1 = 0.5` (twelve relaxation times and more) and compares at `T2 = 1.5`.
+/// There, the change the lag makes over `[T1, T2]` (Kelvin–Voigt minus
+/// Winkler asymptotic, from the same state) is O(kappa tau); the models'
+/// difference, less the same difference on the Winkler wall, is
+/// O(kappa^2 tau, kappa tau^2). Halving kappa and tau together three
+/// times (from 0.01, 0.04) divides the change by 4 each time, and the
+/// difference's share of it falls from 50 % to 31 % to 18 % for `Delta` and
+/// `Delta'`, from 17 % to 3 % for `X_G'`, from 43 % to 16 % for `Theta'`:
+/// it is of higher order, with large coefficients (the lag acts through
+/// `tau Delta' / Delta` and `tau X_G' / sqrt(Delta)`).
+#[test]
+fn kelvin_voigt_lag_agrees_with_its_asymptotic_model() {
+    use crate::model::{Asymptotic, KelvinVoigtAsymptotic, Model};
+    let s = State {
+        delta: 1.0,
+        x_g_dot: 1.0,
+        theta_dot: 0.5,
+        ..State::default()
+    };
+    let (t1, t2) = (0.5, 1.5);
+    let full = |p: &Params, wall: WallLaw, t_end: f64| {
+        let opts = SolveOptions {
+            t_end,
+            output: Output::EndsOnly,
+            ..SolveOptions::default()
+        };
+        let fo = FullOptions {
+            n_grid: 201,
+            half_width: 40.0,
+            initial_pressure: InitialPressure::QuasiStatic,
+            rtol: Some(1e-10),
+            atol: Some(1e-12),
+            wall,
+            ..FullOptions::default()
+        };
+        run(p, InitialState::new(s).unwrap(), &opts, &fo)
+            .unwrap()
+            .trajectory
+            .stop
+            .state
+    };
+    let ode = |m: &dyn Model, from: State| {
+        let opts = SolveOptions {
+            t_end: t2 - t1,
+            rtol: 1e-12,
+            atol: 1e-14,
+            output: Output::EndsOnly,
+            ..SolveOptions::default()
+        };
+        let r = crate::solve::run(m, InitialState::new(from).unwrap(), &opts).unwrap();
+        assert_eq!(r.trajectory.stop.reason.name(), "end_time");
+        r.trajectory.stop.state.to_array()
+    };
+    let p0 = Params::new(FRAC_PI_4, 1.0, 0.0, 0.1).unwrap();
+    let mut errs = [[0.0; 6]; 3];
+    let mut changes = [[0.0; 6]; 3];
+    for (j, (kappa, tau)) in [(0.01, 0.04), (0.005, 0.02), (0.0025, 0.01)]
+        .into_iter()
+        .enumerate()
+    {
+        let p = p0.with_kappa(kappa).unwrap();
+        let (kv, w) = (WallLaw::KelvinVoigt { tau }, WallLaw::Winkler);
+        let (kv_model, w_model) = (KelvinVoigtAsymptotic::new(p, tau), Asymptotic::new(p));
+        let (kv1, w1) = (full(&p, kv, t1), full(&p, w, t1));
+        let (kv2, w2) = (full(&p, kv, t2).to_array(), full(&p, w, t2).to_array());
+        let (akv, aw) = (ode(&kv_model, kv1), ode(&w_model, w1));
+        let aw_kv = ode(&w_model, kv1);
+        for i in [0, 3, 4, 5] {
+            errs[j][i] = ((kv2[i] - akv[i]) - (w2[i] - aw[i])).abs();
+            changes[j][i] = (akv[i] - aw_kv[i]).abs();
+        }
+    }
+    for i in [0, 3, 4, 5] {
+        let rel: Vec<f64> = (0..3).map(|j| errs[j][i] / changes[j][i]).collect();
+        eprintln!(
+            "Kelvin-Voigt lag, component {i}: changes {:.3e} {:.3e} {:.3e}, relative differences {:.3} {:.3} {:.3}",
+            changes[0][i], changes[1][i], changes[2][i], rel[0], rel[1], rel[2]
+        );
+        // the lag's effect is first order in kappa tau
+        for j in 0..2 {
+            let rc = changes[j][i] / changes[j + 1][i];
+            assert!((rc - 4.0).abs() < 0.9, "component {i}: change ratio {rc}");
+        }
+        // and the models' difference is of higher order: its share of the
+        // effect falls at each halving
+        assert!(
+            rel[1] < 0.8 * rel[0] && rel[2] < 0.8 * rel[1],
+            "component {i}: {rel:?}"
+        );
+        assert!(rel[2] < 0.25, "component {i}: {rel:?}");
+    }
+}
+
 /// A short Fig. 2 trajectory converges at second order under grid refinement.
 #[test]
 fn fig2_trajectory_converges_at_second_order() {

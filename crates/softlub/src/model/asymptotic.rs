@@ -1,5 +1,5 @@
 use super::{Model, SingularHeight};
-use crate::geometry::CYLINDER;
+use crate::geometry::{self, CYLINDER};
 use crate::params::Params;
 use crate::solve::ModelKind;
 
@@ -19,9 +19,14 @@ use crate::solve::ModelKind;
 /// f_x     = -(2 eps xi/3) X'/sqrt(D) - (kappa eps xi/6) [(19/4) D' X' - D' Th']/D^(7/2) + sqrt(eps/2) sin(alpha)
 /// f_theta = -(4 eps xi/3) Th'/sqrt(D) - (kappa eps xi/3) [(19/4) D' Th' - D' X']/D^(7/2)
 /// ```
+///
+/// [`Asymptotic::on`] takes another wall's coefficients
+/// ([`geometry::CYLINDER_INCOMPRESSIBLE`]: every O(kappa) term one power of
+/// `Delta` steeper, docs/wall-laws.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Asymptotic {
     params: Params,
+    g: &'static geometry::Coefficients,
     c: Coefficients,
 }
 
@@ -51,16 +56,27 @@ struct Coefficients {
     squeeze: f64,
     /// `19/4`, the cross term of the tangential brackets.
     cross: f64,
+    /// `q = 7/2 + p`, the power of `1/Delta` of `m_z` (the wall's `p`,
+    /// [`geometry::Coefficients::wall_power`]).
+    q: f64,
+    /// Whether `p = 1` (`p` is 0 or 1): the O(kappa) terms take one more `1/Delta`.
+    steeper: bool,
 }
 
 impl Asymptotic {
-    /// The asymptotic model for these parameters.
+    /// The asymptotic model for these parameters (the paper's wall).
     pub fn new(params: Params) -> Self {
+        Self::on(params, &CYLINDER)
+    }
+
+    /// The asymptotic model on the wall whose coefficients are `g`
+    /// ([`geometry::Coefficients::on_wall`]).
+    pub fn on(params: Params, g: &'static geometry::Coefficients) -> Self {
         let (k, xi, eps) = (params.kappa(), params.xi(), params.epsilon());
         let (sin_a, cos_a) = params.alpha().sin_cos();
-        let g = &CYLINDER;
         Self {
             params,
+            g,
             c: Coefficients {
                 xi,
                 cos_a,
@@ -74,18 +90,50 @@ impl Asymptotic {
                 a: g.tangential_mass * k * eps * xi,
                 squeeze: g.squeeze,
                 cross: g.cross,
+                q: g.q(),
+                steeper: g.wall_power != 0.0,
             },
         }
     }
 
-    /// Effective normal mass `m_z(Delta) = 1 - (15/8) kappa xi / Delta^(7/2)`.
-    pub fn m_z(&self, delta: f64) -> f64 {
-        m_z(&self.params, delta)
+    /// The wall's coefficients of this model.
+    pub fn coefficients(&self) -> &'static geometry::Coefficients {
+        self.g
     }
 
-    /// `a(Delta) = kappa eps xi / (12 Delta^(5/2))` of the tangential block.
+    /// Effective normal mass `m_z(Delta) = 1 - (15/8) kappa xi / Delta^(7/2)`
+    /// (on another wall `1 - Mz kappa xi / Delta^q`).
+    pub fn m_z(&self, delta: f64) -> f64 {
+        1.0 - self.c.mz * self.wall_factor(delta) / (delta.powi(3) * delta.sqrt())
+    }
+
+    /// `a(Delta) = kappa eps xi / (12 Delta^(5/2))` of the tangential block
+    /// (on another wall `Ma kappa eps xi / Delta^(q-1)`).
     pub fn a(&self, delta: f64) -> f64 {
-        a_coef(&self.params, delta)
+        self.c.a * self.wall_factor(delta) / (delta * delta * delta.sqrt())
+    }
+
+    /// The accelerations `M^-1 f` for a forcing `f` at height `delta` (the
+    /// mass matrix solved in closed form).
+    pub fn solve_mass(&self, delta: f64, f: [f64; 3]) -> [f64; 3] {
+        let (mz, a) = (self.m_z(delta), self.a(delta));
+        let inv_det_t = 1.0 / (1.0 - 3.0 * a);
+        [
+            f[0] / mz,
+            ((1.0 - 2.0 * a) * f[1] - a * f[2]) * inv_det_t,
+            ((1.0 - a) * f[2] - 2.0 * a * f[1]) * inv_det_t,
+        ]
+    }
+
+    /// The wall's extra `1/Delta^p` on the O(kappa) terms (exactly 1 for
+    /// the Winkler wall).
+    #[inline(always)]
+    fn wall_factor(&self, delta: f64) -> f64 {
+        if self.c.steeper {
+            1.0 / delta
+        } else {
+            1.0
+        }
     }
 
     /// Forcing `[f_z, f_x, f_theta]`, `m_z` and `a` at one state, sharing the
@@ -100,6 +148,8 @@ impl Asymptotic {
         let d_m15 = inv_d * inv_sq; // D^(-3/2)
         let d_m25 = d_m15 * inv_d;
         let d_m35 = d_m25 * inv_d;
+        let w = self.wall_factor(d);
+        let (d_m25, d_m35) = (d_m25 * w, d_m35 * w);
         let slip = td - xd;
         let f = [
             -c.xi * dd * d_m15
@@ -123,8 +173,19 @@ pub(crate) fn a_coef(p: &Params, delta: f64) -> f64 {
 }
 
 impl Model for Asymptotic {
+    /// On the Winkler wall [`crate::pressure::diagnostics`]; on a steeper
+    /// wall the same quantities with this wall's `m_z`, `a` and deflection
+    /// (`kappa max|P0_XX| / Delta` for the incompressible layer).
     fn diagnostics(&self, state: &crate::State) -> crate::solve::Diagnostics {
-        crate::pressure::diagnostics(self.params(), state)
+        if !self.c.steeper {
+            return crate::pressure::diagnostics(self.params(), state);
+        }
+        let d = state.delta;
+        crate::solve::Diagnostics::Asymptotic {
+            m_z: self.m_z(d),
+            one_minus_3a: 1.0 - 3.0 * self.a(d),
+            deflection_ratio: self.params.kappa() * crate::pressure::max_abs_p0_xx(state) / d,
+        }
     }
     fn kind(&self) -> ModelKind {
         ModelKind::Asymptotic
@@ -146,7 +207,7 @@ impl Model for Asymptotic {
         ]
     }
     fn singular_heights(&self) -> Vec<SingularHeight> {
-        crate::closed_form::singular_heights(&self.params)
+        crate::closed_form::singular_heights_on(self.g, &self.params)
     }
     fn has_jacobian(&self) -> bool {
         true
@@ -165,6 +226,11 @@ impl Model for Asymptotic {
         let d_m25 = d_m15 * inv_d;
         let d_m35 = d_m25 * inv_d;
         let d_m45 = d_m35 * inv_d;
+        // the wall's extra 1/Delta on the O(kappa) terms, and their powers
+        // q = 7/2 + p and q + 1
+        let w = self.wall_factor(d);
+        let (q0, q1) = (c.q, c.q + 1.0);
+        let (d_m35k, d_m45k) = (d_m35 * w, d_m45 * w);
         let slip = td - xd;
         let ([f_z, f_x, f_t], mz, a) = self.terms(y);
         // d f / d(Delta, Delta', X_G', Theta').
@@ -172,28 +238,28 @@ impl Model for Asymptotic {
         let bt = c.cross * td - xd;
         let fz = [
             1.5 * c.xi * dd * d_m25
-                + c.kz * (4.5 * c.squeeze * dd * dd * inv_d - 3.5 * slip * slip) * d_m45,
-            -c.xi * d_m15 - 2.0 * c.kz * c.squeeze * dd * inv_d * d_m35,
-            -2.0 * c.kz * slip * d_m35,
-            2.0 * c.kz * slip * d_m35,
+                + c.kz * (q1 * c.squeeze * dd * dd * inv_d - q0 * slip * slip) * d_m45k,
+            -c.xi * d_m15 - 2.0 * c.kz * c.squeeze * dd * inv_d * d_m35k,
+            -2.0 * c.kz * slip * d_m35k,
+            2.0 * c.kz * slip * d_m35k,
         ];
         let fx = [
-            0.5 * c.damp_x * xd * d_m15 + 3.5 * c.kx * dd * bx * d_m45,
-            -c.kx * bx * d_m35,
-            -c.damp_x * inv_sq - c.kx * dd * c.cross * d_m35,
-            c.kx * dd * d_m35,
+            0.5 * c.damp_x * xd * d_m15 + q0 * c.kx * dd * bx * d_m45k,
+            -c.kx * bx * d_m35k,
+            -c.damp_x * inv_sq - c.kx * dd * c.cross * d_m35k,
+            c.kx * dd * d_m35k,
         ];
         let ft = [
-            0.5 * c.damp_t * td * d_m15 + 3.5 * c.kt * dd * bt * d_m45,
-            -c.kt * bt * d_m35,
-            c.kt * dd * d_m35,
-            -c.damp_t * inv_sq - c.kt * dd * c.cross * d_m35,
+            0.5 * c.damp_t * td * d_m15 + q0 * c.kt * dd * bt * d_m45k,
+            -c.kt * bt * d_m35k,
+            c.kt * dd * d_m35k,
+            -c.damp_t * inv_sq - c.kt * dd * c.cross * d_m35k,
         ];
-        // m_z' = 3.5 (1 - m_z)/D, a' = -2.5 a/D.
+        // m_z' = q (1 - m_z)/D, a' = -(q - 1) a/D.
         let inv_mz = 1.0 / mz;
         let az = f_z * inv_mz;
-        let dmz = 3.5 * (1.0 - mz) * inv_d;
-        let da = -2.5 * a * inv_d;
+        let dmz = q0 * (1.0 - mz) * inv_d;
+        let da = -(q0 - 1.0) * a * inv_d;
         let q = 1.0 / (1.0 - 3.0 * a);
         let ax = ((1.0 - 2.0 * a) * f_x - a * f_t) * q;
         let at = ((1.0 - a) * f_t - 2.0 * a * f_x) * q;
@@ -240,7 +306,7 @@ mod tests {
 
     /// The closed-form Jacobian agrees with central differences of the
     /// state derivative to 1e-6 relative, entry by entry, over random states
-    /// and parameters (away from det M = 0).
+    /// and parameters (away from det M = 0), on both walls.
     #[test]
     fn jacobian_matches_central_differences_on_random_states() {
         // A small deterministic generator (xorshift), uniform in [0, 1).
@@ -252,9 +318,11 @@ mod tests {
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
         let mut checked = 0;
-        for _ in 0..200 {
+        for i in 0..400 {
             let p = Params::new(1.5 * u(), 0.1 + 3.0 * u(), 0.3 * u(), 0.05 + 0.2 * u()).unwrap();
-            let m = Asymptotic::new(p);
+            // both walls: the paper's and the incompressible layer
+            let g = [&CYLINDER, &geometry::CYLINDER_INCOMPRESSIBLE][i % 2];
+            let m = Asymptotic::on(p, g);
             let y = [
                 0.3 + 2.0 * u(),
                 u(),
@@ -271,7 +339,7 @@ mod tests {
             crate::model::assert_jacobian_matches_central_differences(&m, &y);
             checked += 1;
         }
-        assert!(checked > 100, "{checked} states checked");
+        assert!(checked > 200, "{checked} states checked");
     }
 
     /// The default (forward-difference) Jacobian of the trait agrees with the
@@ -326,5 +394,79 @@ mod tests {
         for r in [r1, r2, r3] {
             assert!(r.abs() < 1e-12, "residual {r}");
         }
+    }
+
+    /// The incompressible-layer model against its equations written out from
+    /// the drags of docs/wall-laws.md (the mass matrix with
+    /// `m_z = 1 - (21/8) kappa xi/D^(9/2)`, `b = kappa eps xi/(4 D^(7/2))`,
+    /// the forcing with its coefficients `135/32`, `15/8`, `9/4`, `39/8`,
+    /// `3/2`, `13/4`): substituting the accelerations leaves no residual.
+    #[test]
+    fn incompressible_layer_residual_vanishes() {
+        let (k, xi, eps, al) = (0.05, 1.3, 0.1, 0.4);
+        let p = Params::new(al, xi, k, eps).unwrap();
+        let m = Asymptotic::on(p, &geometry::CYLINDER_INCOMPRESSIBLE);
+        let (d, dd, xd, td) = (0.8, -0.2, 2.2, 0.3);
+        let y = [d, 1.0, 2.0, dd, xd, td];
+        let [ddd, xdd, tdd] = m.accelerations(&y);
+        let w = td - xd;
+        let b = k * eps * xi / (4.0 * d.powf(3.5));
+        let mz = 1.0 - 21.0 / 8.0 * k * xi / d.powf(4.5);
+        let fz = -xi * dd / d.powf(1.5)
+            - k * xi * (135.0 / 32.0 * dd * dd / d.powf(5.5) - 15.0 / 8.0 * w * w / d.powf(4.5))
+            - al.cos();
+        let fx = -2.0 * eps * xi / 3.0 * xd / d.sqrt()
+            + k * eps * xi / 3.0 * (9.0 / 4.0 * dd * td - 39.0 / 8.0 * dd * xd) / d.powf(4.5)
+            + (eps / 2.0).sqrt() * al.sin();
+        let ft = -4.0 * eps * xi / 3.0 * td / d.sqrt()
+            + k * eps * xi * (1.5 * dd * xd - 13.0 / 4.0 * dd * td) / d.powf(4.5);
+        let r = [
+            mz * ddd - fz,
+            (1.0 - b) * xdd + b * tdd - fx,
+            2.0 * b * xdd + (1.0 - 2.0 * b) * tdd - ft,
+        ];
+        for r in r {
+            assert!(r.abs() < 1e-12, "residual {r}");
+        }
+        assert!((m.m_z(d) - mz).abs() < 1e-15 && (m.a(d) - b).abs() < 1e-15);
+        // and the Winkler model differs (the wall is really switched)
+        let acc_w = Asymptotic::new(p).accelerations(&y);
+        assert!((acc_w[0] - ddd).abs() > 1e-3);
+    }
+
+    /// On the incompressible layer the singular heights are the zeros of
+    /// this model's `m_z` and `1 - 3b`, and the terminal sliding state of
+    /// docs/wall-laws.md (`Delta_inf^(7/2) = 135 kappa sin^2(alpha) / (64 eps xi cos(alpha))`,
+    /// `U_inf = 3 sin(alpha) sqrt(Delta_inf) / (2 xi sqrt(2 eps))`) is a
+    /// fixed point of its equations; `U_c = sqrt(7 cos(alpha) / 5)`.
+    #[test]
+    fn incompressible_layer_closed_forms_are_its_fixed_points_and_zeros() {
+        use crate::closed_form as cf;
+        let g = &geometry::CYLINDER_INCOMPRESSIBLE;
+        let (k, xi, eps, al) = (0.02, 0.7, 0.1, 0.3);
+        let p = Params::new(al, xi, k, eps).unwrap();
+        let m = Asymptotic::on(p, g);
+        for h in m.singular_heights() {
+            let z = match h.block {
+                crate::solve::Block::Normal => m.m_z(h.height),
+                crate::solve::Block::Tangential => 1.0 - 3.0 * m.a(h.height),
+            };
+            assert!(z.abs() < 1e-13, "{:?}: {z}", h.block);
+        }
+        let (u, d) = cf::steady_sliding_on(g, &p).unwrap();
+        let d_doc = (135.0 * k * al.sin().powi(2) / (64.0 * eps * xi * al.cos())).powf(1.0 / 3.5);
+        let u_doc = 3.0 * al.sin() * d_doc.sqrt() / (2.0 * xi * (2.0 * eps).sqrt());
+        assert!((d - d_doc).abs() < 1e-14 * d && (u - u_doc).abs() < 1e-14 * u);
+        let acc = m.accelerations(&[d, 0.0, 0.0, 0.0, u, 0.0]);
+        assert!(acc.iter().all(|a| a.abs() < 1e-12), "{acc:?}");
+        assert!((cf::u_c_on(g, al) - (7.0 * al.cos() / 5.0).sqrt()).abs() < 1e-15);
+        // Delta_eq at U_c is Delta_c1: the threshold's definition
+        let de = cf::delta_eq_on(g, &p, cf::u_c_on(g, al)).unwrap();
+        assert!((de - cf::delta_c1_on(g, &p)).abs() < 1e-14);
+        let pr = cf::Predictions::on(g, &p, 1.0);
+        assert!(pr
+            .entries()
+            .iter()
+            .any(|e| e.key == "u_inf" && e.what.ends_with("(on this wall)")));
     }
 }

@@ -4,18 +4,23 @@
 //! `M(Delta) * [Delta'', X_G'', Theta''] = f(state)` and returns the
 //! accelerations with the mass matrix solved in closed form.
 //!
-//! - [`Asymptotic`]: the paper's first-order-in-kappa equations, Eq. (tdirect).
+//! - [`Asymptotic`]: the paper's first-order-in-kappa equations, Eq. (tdirect)
+//!   (also on a thin incompressible layer, [`Asymptotic::on`]).
+//! - [`KelvinVoigtAsymptotic`]: the same on a Kelvin–Voigt wall, to first
+//!   order in its relaxation time.
 //! - [`Rigid`]: the rigid-wall (kappa = 0) equations of Appendix A.
 //! - [`OrderReduced`]: (tdirect) with the accelerations inside the O(kappa)
 //!   brackets replaced by their zeroth-order values (docs/theory.md §9): the
 //!   same order of accuracy, no mass matrix, no m_z = 0 singularity.
 
 mod asymptotic;
+mod kelvin_voigt;
 mod order_reduced;
 mod rigid;
 
 pub use asymptotic::Asymptotic;
 pub(crate) use asymptotic::{a_coef as asymptotic_a, m_z as asymptotic_m_z};
+pub use kelvin_voigt::KelvinVoigtAsymptotic;
 pub use order_reduced::OrderReduced;
 pub use rigid::Rigid;
 

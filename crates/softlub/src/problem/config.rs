@@ -318,13 +318,6 @@ impl RunConfig {
                 wall = WallLaw::KelvinVoigt { tau };
             }
         }
-        if wall != WallLaw::Winkler && model != ModelKind::Full {
-            return Err(Error::Inconsistent(format!(
-                "wall = {} needs model = full (the {} model has the Winkler wall only)",
-                wall.name(),
-                model.name()
-            )));
-        }
         if let Some(r) = self.full_rtol {
             // named by its config key (FullOptions calls it rtol)
             crate::error::check("full_rtol", r, "[1e-13, 1e-2]", |r| {

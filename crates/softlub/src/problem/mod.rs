@@ -35,8 +35,9 @@ pub use solution::{
 
 use crate::closed_form::Predictions;
 use crate::error::{Error, Result};
-use crate::full::{FullModel, FullOptions};
-use crate::model::{Asymptotic, Dynamics, OrderReduced, Rigid};
+use crate::full::{FullModel, FullOptions, WallLaw};
+use crate::geometry::{Coefficients, CYLINDER};
+use crate::model::{Asymptotic, Dynamics, KelvinVoigtAsymptotic, OrderReduced, Rigid};
 use crate::params::{InitialState, Params, Preset};
 use crate::solve::{ModelKind, Run, SolveOptions};
 use crate::units::{Conversion, PhysicalInput};
@@ -62,6 +63,9 @@ pub struct Problem {
     /// Solver options and output sampling.
     pub opts: SolveOptions,
     /// Options of the full thin-film model (used when `model` is `Full`).
+    /// Its `wall` is the wall of every model: any law for the full model, the
+    /// Winkler, incompressible or Kelvin–Voigt law for the asymptotic one,
+    /// Winkler only for the others.
     pub full: FullOptions,
     /// The SI inputs, when the problem came from a `[physical]` table.
     pub physical: Option<PhysicalInput>,
@@ -144,6 +148,29 @@ impl Problem {
         if self.model == ModelKind::Full {
             self.full.validate(self.opts.t_end)?;
         }
+        let wall = self.full.wall;
+        let asymptotic = matches!(
+            wall,
+            WallLaw::Winkler | WallLaw::Incompressible | WallLaw::KelvinVoigt { .. }
+        );
+        let ok = match self.model {
+            ModelKind::Full => true,
+            ModelKind::Asymptotic => asymptotic,
+            _ => wall == WallLaw::Winkler,
+        };
+        if !ok {
+            let takes = if self.model == ModelKind::Asymptotic {
+                "the Winkler, incompressible and Kelvin-Voigt walls"
+            } else {
+                "the Winkler wall only"
+            };
+            return Err(Error::Inconsistent(format!(
+                "wall = {} needs model = full{} (the {} model has {takes})",
+                wall.name(),
+                if asymptotic { " or asymptotic" } else { "" },
+                self.model.name()
+            )));
+        }
         let d0 = self.initial.state().delta;
         if d0 <= self.opts.contact_floor {
             return Err(Error::InvalidParameter {
@@ -157,8 +184,30 @@ impl Problem {
 
     /// Every closed form of the paper at these parameters, Eq. (splan) at the
     /// initial sliding speed.
+    ///
+    /// On the incompressible layer they are that wall's analogues; on the
+    /// Kelvin–Voigt wall the paper's, with the terminal state of
+    /// [`KelvinVoigtAsymptotic::terminal_sliding`]; on the poroelastic wall
+    /// the paper's.
     pub fn predictions(&self) -> Predictions {
-        Predictions::new(&self.params, self.initial.state().x_g_dot)
+        let mut pr = Predictions::on(
+            self.wall_coefficients(),
+            &self.params,
+            self.initial.state().x_g_dot,
+        );
+        if let WallLaw::KelvinVoigt { tau } = self.full.wall {
+            // the lag moves the terminal state at first order in tau
+            let t = KelvinVoigtAsymptotic::new(self.params, tau).terminal_sliding();
+            pr.u_inf = t.map(|t| t.0);
+            pr.delta_inf = t.map(|t| t.1);
+        }
+        pr
+    }
+
+    /// The wall's coefficients of the asymptotic theory
+    /// ([`Coefficients::on_wall`]), the paper's for a wall without one.
+    pub fn wall_coefficients(&self) -> &'static Coefficients {
+        Coefficients::on_wall(&self.full.wall).unwrap_or(&CYLINDER)
     }
 
     /// Integrate: the one dispatch for every model.
@@ -187,7 +236,10 @@ impl Problem {
     pub fn dynamics(&self) -> Box<dyn Dynamics> {
         let p = self.params;
         match self.model {
-            ModelKind::Asymptotic => Box::new(Asymptotic::new(p)),
+            ModelKind::Asymptotic => match self.full.wall {
+                WallLaw::KelvinVoigt { tau } => Box::new(KelvinVoigtAsymptotic::new(p, tau)),
+                _ => Box::new(Asymptotic::on(p, self.wall_coefficients())),
+            },
             ModelKind::Rigid => Box::new(Rigid::new(p)),
             ModelKind::OrderReduced => Box::new(OrderReduced::new(p)),
             ModelKind::Full => Box::new(FullModel {

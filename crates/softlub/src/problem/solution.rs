@@ -243,6 +243,8 @@ impl Solution {
         Summary {
             softlub_version: env!("CARGO_PKG_VERSION"),
             model: self.model.name(),
+            wall: (problem.full.wall != crate::full::WallLaw::Winkler)
+                .then(|| problem.full.wall.name()),
             preset: problem.preset.map(|p| p.name()),
             params: ParamsSummary {
                 alpha: p.alpha(),
@@ -352,6 +354,9 @@ pub struct Summary {
     pub softlub_version: &'static str,
     /// `asymptotic`, `rigid`, `order_reduced` or `full`.
     pub model: &'static str,
+    /// The wall law (`--wall` name) when it is not the paper's Winkler wall.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall: Option<&'static str>,
     /// The preset's name, if the run started from one.
     pub preset: Option<&'static str>,
     /// Control parameters.

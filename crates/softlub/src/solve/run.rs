@@ -701,7 +701,7 @@ impl Recorder {
                 code: "large_deflection",
                 t,
                 message: format!(
-                    "deflection-to-gap ratio kappa*max|P0|/Delta = {} > {DEFLECTION_WARN} at T = {t:.4} \
+                    "deflection-to-gap ratio max|d|/Delta (kappa*max|P0|/Delta on the Winkler wall) = {} > {DEFLECTION_WARN} at T = {t:.4} \
                      (largest {} at T = {:.4}): the first-order expansion in kappa is doubtful",
                     beyond(v, 3, DEFLECTION_WARN),
                     beyond(w.worst, 3, DEFLECTION_WARN),

@@ -9,7 +9,6 @@
 //! time without a terminal event and without converging to steady sliding
 //! (it replaces `still_running` there).
 
-use crate::closed_form::{delta_inf, u_inf};
 use crate::error::Error;
 use crate::full::WallLaw;
 use crate::params::{Params, State};
@@ -100,7 +99,8 @@ impl Default for ClassifyOptions {
 
 /// Is `s` within tolerance of the terminal steady sliding state? Only models
 /// with a compliant wall have one (the rigid wall has no Eq. (ssv)). For the
-/// asymptotic models it is `(U_inf, Delta_inf)` of Eqs. (ssv), (ssh); for the
+/// asymptotic models it is `(U_inf, Delta_inf)` of Eqs. (ssv), (ssh) (their
+/// analogue on the incompressible layer, [`crate::closed_form::steady_sliding_on`]); for the
 /// full model, its own terminal state on its wall `wall`
 /// ([`crate::full::terminal_sliding_on`] on the default grid), which differs
 /// from (ssh) by tens of per cent at kappa = 0.1 on the Winkler wall.
@@ -114,7 +114,10 @@ pub fn is_steady(
     let target = match model {
         ModelKind::Rigid => None,
         ModelKind::Full => full_terminal(p, wall),
-        _ => u_inf(p).zip(delta_inf(p)),
+        _ => crate::closed_form::steady_sliding_on(
+            crate::geometry::Coefficients::on_wall(wall).unwrap_or(&crate::geometry::CYLINDER),
+            p,
+        ),
     };
     let Some((u, d)) = target else {
         return false;
@@ -318,6 +321,7 @@ pub fn evaluate_record(base: &super::Base, o: &ClassifyOptions) -> (Record, Opti
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::closed_form::{delta_inf, u_inf};
     use crate::solve::{Output, SolveOptions};
     use crate::sweep::Base;
     use crate::Preset;

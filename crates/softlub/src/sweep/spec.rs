@@ -57,6 +57,11 @@ pub struct BaseDefinition {
     pub max_steps: usize,
     /// Integrator (`Auto`, `Dop853`, `Radau5`).
     pub method: String,
+    /// The wall law of a model other than the full one (whose wall is in
+    /// [`FullDefinition`]), when it is not Winkler's: absent for Winkler, so
+    /// that definitions written before wall laws keep their hash.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall: Option<WallLaw>,
 }
 
 /// The full model's options, as recorded in a definition.
@@ -155,6 +160,8 @@ impl Definition {
                 singular_rtol: o.singular_rtol,
                 max_steps: o.max_steps,
                 method: method_name(o.method).into(),
+                wall: (b.model != ModelKind::Full && b.full.wall != WallLaw::Winkler)
+                    .then_some(b.full.wall),
             },
             full: (b.model == ModelKind::Full).then(|| FullDefinition {
                 n_grid: b.full.n_grid,
