@@ -47,6 +47,7 @@ pub mod render;
 pub mod style;
 pub mod sweep_map;
 pub mod text;
+pub mod walls;
 pub mod zoom;
 
 pub use chart::Figure;
