@@ -15,9 +15,16 @@
 //! balance, `softlub::full::terminal_sliding_on`) beside the closed forms of
 //! `docs/wall-laws.md`. `convergence` prints the final Delta and X_G' of the
 //! Fig. 7 and Fig. 4 runs of every wall against the grid size N and the
-//! integrator's tolerance. Every run is `softlub run --preset P --model full
-//! --wall W --kappa K [--tau T]` with the defaults (undeformed start, N = 201,
-//! L = 20, rtol floor 1e-4) unless a column says otherwise.
+//! integrator's tolerance, with the largest node-to-node oscillation of the
+//! deflection at the end (`walls::odd_even`).
+//!
+//! Every run is `softlub run --preset P --model full --wall W --kappa K
+//! [--tau T]` with the defaults (undeformed start, N = 201, L = 20, rtol
+//! floor 1e-4), except on the incompressible layer: N = 801, and its sliding
+//! runs (Figs. 5 and 7) only to T = 3. On that wall a node-to-node
+//! oscillation of the deflection grows in sliding runs; it does not enter the
+//! face gaps, hence not the forces, but it soon ends the run as a spurious
+//! contact (`docs/wall-laws.md`).
 use softlub::closed_form::{delta_c1, delta_inf, u_c, u_inf};
 use softlub::full::{terminal_sliding_on, GridOptions, WallLaw};
 use softlub::{Params, Preset};
@@ -36,7 +43,7 @@ const TAUS: [f64; 2] = [0.1, 1.0];
 /// Grid of the incompressible layer's runs.
 const N_INC: usize = 801;
 /// End of the incompressible layer's sliding runs.
-const T_INC: f64 = 2.0;
+const T_INC: f64 = 3.0;
 
 /// `preset` on every wall of `cases` to `t_end` (the incompressible layer on
 /// `N_INC` nodes, and, when `sliding`, only to `T_INC`).
@@ -250,8 +257,9 @@ fn convergence() -> Result<(), Box<dyn std::error::Error>> {
     let studies = [
         (Preset::Fig7, 200.0, false),
         (Preset::Fig4, 2.0, true),
+        (Preset::Fig7, 1.0, true),
+        (Preset::Fig7, 2.0, true),
         (Preset::Fig7, T_INC, true),
-        (Preset::Fig7, 3.0, true),
     ];
     for (preset, t_end, inc_only) in studies {
         let cases: Vec<WallCase> = walls_of(false)

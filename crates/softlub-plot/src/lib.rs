@@ -4,7 +4,8 @@
 //! the file): the paper's Figs. 2–7 with a report comparing the paper's
 //! numbers with softlub's ([`figures`], one file per figure), the standard
 //! panels of one run and the model comparison ([`panels`]), outcome maps of
-//! sweeps and threshold plots ([`sweep_map`]).
+//! sweeps and threshold plots ([`sweep_map`]), one case on several wall
+//! laws ([`walls`]).
 //!
 //! A figure is a value ([`chart::Figure`]: panels of curves, reference lines,
 //! cells and markers, labels in a small math markup, [`text`]).
