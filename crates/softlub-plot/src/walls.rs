@@ -356,6 +356,7 @@ mod tests {
         assert!((odd_even(&smooth) - 3e-3).abs() < 1e-12);
         let mut rough = smooth.clone();
         rough.h[5] += 0.1;
-        assert!((odd_even(&rough) - (0.1 + 3e-3)).abs() < 1e-12);
+        // the mode adds 0.1 at node 5, where the parabola gives -3e-3
+        assert!((odd_even(&rough) - (0.1 - 3e-3)).abs() < 1e-12);
     }
 }
