@@ -64,6 +64,24 @@ def test_wall_laws_equal_cli_json(cli, wall):
     assert sol.final["delta"] != winkler.final["delta"]
 
 
+@pytest.mark.parametrize("wall", [dict(wall="incompressible"), dict(wall="kelvin-voigt", tau=0.002)])
+def test_asymptotic_model_on_other_walls_equals_cli_json(cli, wall):
+    # the asymptotic models of the incompressible layer and of a Kelvin-Voigt
+    # wall at small tau (docs/wall-laws.md), through the same keywords
+    flags = []
+    for k, v in wall.items():
+        flags += ["--" + k, v]
+    want = cli("run", "--preset", "fig2", "--model", "asymptotic", "--t-end", 2, *flags, "--json")
+    sol = softlub.run(preset="fig2", model="asymptotic", t_end=2, **wall)
+    got = sol.summary()
+    assert_close(got, want, rtol=1e-12)
+    assert got["wall"] == wall["wall"]
+    if wall["wall"] == "incompressible":
+        # U_c = sqrt(7 cos(alpha) / 5) on the layer
+        assert math.isclose(got["predictions"]["u_c"], math.sqrt(7 * math.cos(got["params"]["alpha"]) / 5),
+                            rel_tol=1e-12)
+
+
 @pytest.mark.parametrize("model", ["asymptotic", "rigid", "order-reduced", "full"])
 def test_columns_equal_cli_csv(cli_path, tmp_path, model):
     import subprocess

@@ -876,3 +876,45 @@ async fn a_run_over_the_time_limit_is_stopped_not_left_running() {
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
 }
+
+/// The wall law is a key of `/api/run` like any other: the full model on
+/// a Kelvin-Voigt wall and the asymptotic model on the incompressible layer
+/// (whose normal singular height is `((21/8) kappa xi)^(2/9)`,
+/// docs/wall-laws.md) give the library's summaries; a law the model does not
+/// take is a 400 naming the mismatch.
+#[tokio::test]
+async fn run_takes_the_wall_law() {
+    let kv = json!({"preset": "fig2", "model": "full", "n_grid": 101, "t_end": 0.5,
+        "wall": "kelvin-voigt", "tau": 0.05});
+    let (s, v) = call(&app(), "POST", "/api/run", kv.clone()).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    assert_eq!(v["wall"], "kelvin-voigt");
+    let mut summary = v.clone();
+    summary.as_object_mut().unwrap().remove("samples");
+    assert_eq!(summary, library_summary(&kv));
+    let inc = json!({"preset": "fig5-fast", "wall": "incompressible"});
+    let (s, v) = call(&app(), "POST", "/api/run", inc).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    let normal = v["singular_heights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|h| h["block"] == "normal")
+        .unwrap()["height"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (normal - (21.0f64 / 8.0 * 0.1).powf(2.0 / 9.0)).abs() < 1e-12,
+        "{normal}"
+    );
+    let bad = json!({"preset": "fig2", "model": "rigid", "wall": "incompressible"});
+    let (s, v) = call(&app(), "POST", "/api/run", bad).await;
+    assert_eq!(s, StatusCode::BAD_REQUEST, "{v}");
+    assert!(
+        v["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("needs model = full"),
+        "{v}"
+    );
+}

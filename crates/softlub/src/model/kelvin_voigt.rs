@@ -289,4 +289,31 @@ mod tests {
             );
         }
     }
+
+    /// The terminal state is a fixed point; its spin is the torque-free spin
+    /// of a Kelvin–Voigt wall (docs/wall-laws.md), `-(5/16) kappa tau U^3 / Delta^3`,
+    /// to first order in `tau`, and `tau -> 0` gives Eqs. (ssv), (ssh).
+    #[test]
+    fn terminal_sliding_is_a_fixed_point_with_the_torque_free_spin() {
+        let p = Params::new(0.4, 0.8, 0.05, 0.1).unwrap();
+        let (u0, d0) = (
+            crate::closed_form::u_inf(&p).unwrap(),
+            crate::closed_form::delta_inf(&p).unwrap(),
+        );
+        for tau in [1e-3, 2e-3] {
+            let m = KelvinVoigtAsymptotic::new(p, tau);
+            let (u, d, spin) = m.terminal_sliding().unwrap();
+            let acc = m.accelerations(&[d, 0.0, 0.0, 0.0, u, spin]);
+            assert!(acc.iter().all(|a| a.abs() < 1e-12), "{acc:?}");
+            let free = -5.0 / 16.0 * p.kappa() * tau * u.powi(3) / d.powi(3);
+            assert!((spin - free).abs() < 0.02 * free.abs(), "{spin} vs {free}");
+            assert!((u - u0).abs() < 0.05 * u0 && (d - d0).abs() < 0.05 * d0);
+        }
+        assert_eq!(
+            KelvinVoigtAsymptotic::new(p, 0.0)
+                .terminal_sliding()
+                .map(|t| t.2),
+            Some(0.0)
+        );
+    }
 }

@@ -100,7 +100,8 @@ impl Default for ClassifyOptions {
 /// Is `s` within tolerance of the terminal steady sliding state? Only models
 /// with a compliant wall have one (the rigid wall has no Eq. (ssv)). For the
 /// asymptotic models it is `(U_inf, Delta_inf)` of Eqs. (ssv), (ssh) (their
-/// analogue on the incompressible layer, [`crate::closed_form::steady_sliding_on`]); for the
+/// analogue on the incompressible layer, [`crate::closed_form::steady_sliding_on`],
+/// and the fixed point of [`crate::model::KelvinVoigtAsymptotic`] on a Kelvin–Voigt wall); for the
 /// full model, its own terminal state on its wall `wall`
 /// ([`crate::full::terminal_sliding_on`] on the default grid), which differs
 /// from (ssh) by tens of per cent at kappa = 0.1 on the Winkler wall.
@@ -114,10 +115,15 @@ pub fn is_steady(
     let target = match model {
         ModelKind::Rigid => None,
         ModelKind::Full => full_terminal(p, wall),
-        _ => crate::closed_form::steady_sliding_on(
-            crate::geometry::Coefficients::on_wall(wall).unwrap_or(&crate::geometry::CYLINDER),
-            p,
-        ),
+        _ => match wall {
+            WallLaw::KelvinVoigt { tau } => crate::model::KelvinVoigtAsymptotic::new(*p, *tau)
+                .terminal_sliding()
+                .map(|(u, d, _)| (u, d)),
+            _ => crate::closed_form::steady_sliding_on(
+                crate::geometry::Coefficients::on_wall(wall).unwrap_or(&crate::geometry::CYLINDER),
+                p,
+            ),
+        },
     };
     let Some((u, d)) = target else {
         return false;
