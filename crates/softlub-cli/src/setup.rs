@@ -164,6 +164,8 @@ pub fn flags_config(a: &ParamArgs) -> RunConfig {
             tau_p: a.wall.tau_p,
             phi: a.wall.phi,
             beta_m: a.wall.beta_m,
+            thickness: a.wall.thickness,
+            poisson: a.wall.poisson,
             physical: None,
         }
     }
@@ -201,6 +203,8 @@ pub fn given(c: &RunConfig) -> Vec<&'static str> {
         ("tau_p", c.tau_p.is_some()),
         ("phi", c.phi.is_some()),
         ("beta_m", c.beta_m.is_some()),
+        ("thickness", c.thickness.is_some()),
+        ("poisson", c.poisson.is_some()),
         ("physical", c.physical.is_some()),
     ]
     .into_iter()
@@ -233,6 +237,8 @@ fn check_effective(flags: &RunConfig, model: ModelKind) -> Result<()> {
             "tau_p",
             "phi",
             "beta_m",
+            "thickness",
+            "poisson",
         ]
         .into_iter()
         .find(|k| given.contains(k))

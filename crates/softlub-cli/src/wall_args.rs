@@ -7,7 +7,7 @@ use clap::Args;
 #[derive(Debug, Clone, Default, Args)]
 pub struct WallArgs {
     /// Full model: wall law, winkler (default), incompressible, kelvin-voigt,
-    /// poroelastic (docs/wall-laws.md).
+    /// poroelastic, layer (docs/wall-laws.md).
     #[arg(long)]
     pub wall: Option<String>,
     /// Kelvin–Voigt wall: relaxation time tau, paper's time unit (>= 0; default 0).
@@ -23,6 +23,13 @@ pub struct WallArgs {
     /// times the P-wave modulus, in (0, 1e6] (default 0.1).
     #[arg(long, allow_hyphen_values = true)]
     pub beta_m: Option<f64>,
+    /// Bonded layer: thickness T in contact lengths sqrt(2 r delta_0), in
+    /// (0, 1e3] (default 0.1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub thickness: Option<f64>,
+    /// Bonded layer: Poisson ratio nu, in [0, 0.5) (default 0.3).
+    #[arg(long, allow_hyphen_values = true)]
+    pub poisson: Option<f64>,
 }
 
 impl WallArgs {
@@ -34,6 +41,8 @@ impl WallArgs {
             self.tau_p,
             self.phi,
             self.beta_m,
+            self.thickness,
+            self.poisson,
         )?)
     }
 }

@@ -70,12 +70,13 @@ pub fn grid_count(py: Python<'_>, field: &'static str, n: i64) -> PyResult<usize
 /// the same under ``asymptotic``, the ``deflection_ratio`` ``kappa max|P| /
 /// Delta`` and the ``input``. ``n_grid`` (default 201) and ``half_width``
 /// (default 20) set the grid in ``s = X - X_G``. ``wall`` (``winkler``,
-/// ``incompressible``, ``kelvin-voigt``, ``poroelastic``) with ``tau`` or
-/// ``tau_p``, ``phi``, ``beta_m`` chooses the wall law
+/// ``incompressible``, ``kelvin-voigt``, ``poroelastic``, ``layer``) with
+/// ``tau``, or ``tau_p``, ``phi``, ``beta_m``, or ``thickness``, ``poisson``
+/// chooses the wall law
 /// (docs/wall-laws.md); ``torque_free=True`` solves for the spin at which
 /// the torque vanishes (key ``theta_dot``) instead of using ``theta_dot``.
 #[pyfunction]
-#[pyo3(signature = (delta=1.0, x_dot=1.0, theta_dot=0.0, kappa=0.1, epsilon=0.1, n_grid=None, half_width=None, wall=None, tau=None, tau_p=None, phi=None, beta_m=None, torque_free=false))]
+#[pyo3(signature = (delta=1.0, x_dot=1.0, theta_dot=0.0, kappa=0.1, epsilon=0.1, n_grid=None, half_width=None, wall=None, tau=None, tau_p=None, phi=None, beta_m=None, thickness=None, poisson=None, torque_free=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn forces<'py>(
     py: Python<'py>,
@@ -91,10 +92,12 @@ pub fn forces<'py>(
     tau_p: Option<f64>,
     phi: Option<f64>,
     beta_m: Option<f64>,
+    thickness: Option<f64>,
+    poisson: Option<f64>,
     torque_free: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let d = GridOptions::default();
-    let law = WallLaw::from_keys(wall.as_deref(), tau, tau_p, phi, beta_m)
+    let law = WallLaw::from_keys(wall.as_deref(), tau, tau_p, phi, beta_m, thickness, poisson)
         .map_err(|e| crate::errors::to_py(py, &e))?;
     let q = SteadyProblem {
         delta,

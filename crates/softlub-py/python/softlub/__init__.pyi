@@ -280,6 +280,8 @@ def forces(
     tau_p: Optional[float] = None,
     phi: Optional[float] = None,
     beta_m: Optional[float] = None,
+    thickness: Optional[float] = None,
+    poisson: Optional[float] = None,
     torque_free: bool = False,
 ) -> Dict[str, Any]:
     """Steady drags from the full thin-film equation beside the first-order

@@ -43,6 +43,7 @@ mod block_tri;
 mod dynamics;
 mod forces;
 mod grid;
+mod law_lu;
 mod rosenbrock;
 mod solver;
 mod steady;

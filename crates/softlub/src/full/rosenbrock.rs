@@ -11,6 +11,7 @@
 //! `z_new = z + sum m_i u_i`, error estimate `u_6`.
 
 use super::block_tri::BlockTri;
+use super::law_lu::LawLu;
 use super::thin_film::{Jac, K};
 
 const GAMMA: f64 = 0.25;
@@ -93,6 +94,7 @@ pub(crate) struct ArrowLu {
     rows: Vec<usize>,      // border rows with a nonzero C row
     cols: Vec<usize>,      // border columns with a nonzero B column
     blk: Option<BlockTri>, // two-field wall laws: 2 x 2 blocks instead of Thomas
+    dense: Option<LawLu>,  // the non-local layer law: dense LU (used when set)
 }
 
 impl ArrowLu {
@@ -109,6 +111,7 @@ impl ArrowLu {
             rows: Vec::with_capacity(K),
             cols: Vec::with_capacity(K),
             blk: None,
+            dense: None,
         }
     }
 
@@ -132,6 +135,11 @@ impl ArrowLu {
     /// Factor `diag(mass) * shift - J`. `false` if singular.
     pub fn factor(&mut self, jac: &Jac, mass: &[f64], shift: f64) -> bool {
         debug_assert_eq!(jac.bs == 2, self.blk.is_some());
+        if !jac.law_p.is_empty() {
+            let nodes = self.n / 2;
+            let lu = self.dense.get_or_insert_with(|| LawLu::new(nodes, K));
+            return lu.factor(jac, mass, shift);
+        }
         if let Some(b) = &mut self.blk {
             if !b.factor(&jac.lo, &jac.di, &jac.up, mass, shift) {
                 return false;
@@ -214,6 +222,10 @@ impl ArrowLu {
 
     /// Solve `A u = r` in place.
     pub fn solve(&mut self, r: &mut [f64]) {
+        if let Some(lu) = &self.dense {
+            lu.solve(r);
+            return;
+        }
         let n = self.n;
         let (rp, rb) = r.split_at_mut(n);
         self.tri_solve(rp);

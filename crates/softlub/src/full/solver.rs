@@ -153,24 +153,15 @@ fn initial_fields(film: &Film, ip: InitialPressure, z: &mut [f64]) -> Result<()>
         rigid.wall = super::WallLaw::Winkler;
         newton_pressure(&rigid, &z[n..n + 6], &mut p).ok_or(fail.clone())?;
     }
-    let mut pb = Vec::new();
     let mut zf = vec![0.0; n];
     for i in 0..nb {
         zf[2 * i] = p[i];
     }
     // the steady deflection of the law under this pressure (boundary values from fields2)
-    film.fields2(&zf, &z[n..n + 6], &mut pb);
-    let nn = nb + 2;
-    let g = &film.grid;
+    film.static_deflections(&mut zf, &z[n..n + 6]);
     use super::wall::LocalLaw;
-    let law = film.wall.local(film.kappa).expect("two-field law");
-    for i in 1..nn - 1 {
-        let pp = &pb[..nn];
-        let w = g.w[i];
-        let p_ss = ((pp[i + 1] - pp[i]) / g.d[i] - (pp[i] - pp[i - 1]) / g.d[i - 1]) / w;
-        zf[2 * (i - 1) + 1] = law.static_deflection(pp[i], p_ss);
-    }
-    if law.mass() == 0.0 {
+    // the layer's law rows hold exactly after static_deflections
+    if film.wall.local(film.kappa).is_some_and(|l| l.mass() == 0.0) {
         film.newton_fields(&z[n..n + 6], &mut zf, true)
             .ok_or(fail)?;
     }

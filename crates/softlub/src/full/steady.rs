@@ -213,7 +213,6 @@ fn steady_two_field(
     params: &Params,
     y: &[f64; 6],
 ) -> Result<SteadyForces> {
-    use super::wall::LocalLaw;
     let kappa = params.kappa();
     let epsilon = params.epsilon();
     let mut rigid = Film::new(grid.clone(), &params.with_kappa(0.0)?);
@@ -232,22 +231,13 @@ fn steady_two_field(
     }
     let mut done = 0.0;
     let mut dk = kappa.min(1e-3);
-    let mut buf = Vec::new();
     while done < kappa {
         let target = (done + dk).min(kappa);
         film.kappa = target;
         // guess: keep P, scale the deflection to the new compliance
         let mut trial = zf.clone();
         if done == 0.0 {
-            film.fields2(&trial, y, &mut buf);
-            let law = film.wall.local(target).expect("two-field law");
-            let nn = nb + 2;
-            for i in 1..nn - 1 {
-                let pp = &buf[..nn];
-                let p_ss = ((pp[i + 1] - pp[i]) / grid.d[i] - (pp[i] - pp[i - 1]) / grid.d[i - 1])
-                    / grid.w[i];
-                trial[2 * (i - 1) + 1] = law.static_deflection(pp[i], p_ss);
-            }
+            film.static_deflections(&mut trial, y);
         } else {
             for i in 0..nb {
                 trial[2 * i + 1] *= target / done;

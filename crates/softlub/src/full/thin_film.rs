@@ -24,10 +24,12 @@
 //! `kappa = 0` an index-1 DAE (the rigid model on the grid).
 
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 use super::forces::{integral_gradients, integrals, rigid_pressure, tails, Forces, Integrals};
 use super::grid::Grid;
 use super::two_field::TwoWork;
+use super::wall::layer_grid::LayerGrid;
 use super::wall::WallLaw;
 use crate::params::Params;
 
@@ -45,6 +47,8 @@ pub(crate) struct Film {
     /// The wall law; Winkler keeps the one-field discretisation of this
     /// module, the others use [`super::two_field`].
     pub wall: WallLaw,
+    /// The influence matrix of the non-local layer law (built once per film).
+    pub layer: Option<Arc<LayerGrid>>,
 }
 
 /// A Jacobian with arrowhead structure: tridiagonal pressure block
@@ -53,9 +57,13 @@ pub(crate) struct Film {
 ///
 /// With two fields per node (`bs = 2`) the pressure block is block
 /// tridiagonal: `lo`, `di`, `up` hold row-major 2 x 2 blocks, 4 entries per node.
+/// The non-local layer law adds `law_p` (`nodes x nodes`, row-major): the
+/// derivatives of its law rows with respect to every nodal pressure (the
+/// blocks then hold no pressure derivative of a law row).
 #[derive(Debug, Clone)]
 pub(crate) struct Jac {
     pub bs: usize,
+    pub law_p: Vec<f64>,
     pub lo: Vec<f64>,
     pub di: Vec<f64>,
     pub up: Vec<f64>,
@@ -75,6 +83,7 @@ impl Jac {
         let nb = nodes * bs * bs;
         Self {
             bs,
+            law_p: Vec::new(),
             lo: vec![0.0; nb],
             di: vec![0.0; nb],
             up: vec![0.0; nb],
@@ -106,6 +115,10 @@ impl Jac {
                 }
             }
         }
+        for (q, v) in self.law_p.iter().enumerate() {
+            let (i, j) = (q / nodes, q % nodes);
+            a[2 * i][2 * j] += v;
+        }
         for i in 0..n {
             for k in 0..K {
                 a[i][n + k] = self.b[k * n + i];
@@ -129,17 +142,25 @@ impl Film {
     /// The film on a wall with law `wall` (at `kappa = 0` every law is the
     /// rigid wall, discretised with the one-field Winkler scheme).
     pub fn with_wall(grid: Grid, params: &Params, wall: WallLaw) -> Self {
+        let wall = if params.kappa() == 0.0 {
+            WallLaw::Winkler
+        } else {
+            wall
+        };
+        let layer = match wall {
+            WallLaw::Layer { thickness, poisson } => {
+                Some(Arc::new(LayerGrid::new(&grid, thickness, poisson)))
+            }
+            _ => None,
+        };
         Self {
             grid,
             kappa: params.kappa(),
             xi: params.xi(),
             epsilon: params.epsilon(),
             alpha: params.alpha(),
-            wall: if params.kappa() == 0.0 {
-                WallLaw::Winkler
-            } else {
-                wall
-            },
+            wall,
+            layer,
         }
     }
 
@@ -155,7 +176,12 @@ impl Film {
 
     /// An empty Jacobian of the right block structure.
     pub fn jac_zeros(&self) -> Jac {
-        Jac::zeros_blocks(self.grid.len() - 2, self.fields())
+        let nodes = self.grid.len() - 2;
+        let mut jac = Jac::zeros_blocks(nodes, self.fields());
+        if self.layer.is_some() {
+            jac.law_p = vec![0.0; nodes * nodes];
+        }
+        jac
     }
 
     /// Nodal pressure and gap `H` at every grid node (boundary included) of

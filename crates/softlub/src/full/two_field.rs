@@ -13,11 +13,19 @@
 //! only to its neighbours), the rigid-body columns by forward differences
 //! (6 more), the dense drag and flux rows analytically; about 13 right-hand
 //! sides per Jacobian against 2 for the one-field Winkler discretisation.
+//!
+//! The non-local layer law ([`super::wall::layer_grid`]) has the algebraic
+//! law row `w_i (d_i - kappa (P_i + (B p)_i)) = 0`, dense in the pressures:
+//! its pressure derivatives are exact and constant (`Jac::law_p`), the
+//! colored differences serve only the volume rows, and the system is
+//! factored by [`super::law_lu`]. Its boundary nodes carry the rigid
+//! pressure and the layer's deflection under the rigid pressure everywhere.
 
 use super::block_tri::BlockTri;
 use super::forces::{integrals_with, rigid_pressure, Forces, Integrals};
+use super::law_lu::LawLu;
 use super::thin_film::{Film, Jac, K};
-use super::wall::{Local, LocalLaw, RowInput};
+use super::wall::{LocalLaw, RowInput};
 
 /// Second derivative in `s` of the rigid pressure (tiltpres).
 pub(crate) fn rigid_pressure_ss(
@@ -54,30 +62,61 @@ impl TwoWork {
 }
 
 impl Film {
-    /// The local law (two-field discretisations only).
-    fn law(&self) -> Local {
-        self.wall
-            .local(self.kappa)
-            .expect("two-field discretisation has a local law")
+    /// The layer law's deflection per unit kappa at grid node `i` for the
+    /// nodal pressures `p` (extended by the rigid pressure of `y`).
+    fn layer_deflection(&self, i: usize, p: &[f64], p_ext: &[f64]) -> f64 {
+        let lg = self.layer.as_ref().expect("layer law");
+        p[i] + lg.apply_row(i, p_ext)
     }
 
     /// Nodal `P` and `d` including the boundary nodes, written to
     /// `buf = [P_0 .. P_{N-1}, d_0 .. d_{N-1}]`.
     pub(crate) fn fields2(&self, zf: &[f64], y: &[f64], buf: &mut Vec<f64>) {
         let nn = self.grid.len();
-        let law = self.law();
+        let law = self.wall.local(self.kappa);
         let l = self.grid.half_width();
         buf.clear();
         buf.resize(2 * nn, 0.0);
         let (p, d) = buf.split_at_mut(nn);
+        let mut ext = Vec::new();
         for (k, s) in [(0, -l), (nn - 1, l)] {
             let p0 = rigid_pressure(s, y[0], y[3], y[4], y[5]);
             p[k] = p0;
-            d[k] = law.static_deflection(p0, rigid_pressure_ss(s, y[0], y[3], y[4], y[5]));
+            d[k] = match (&self.layer, law) {
+                (Some(lg), _) => self.kappa * lg.rigid_deflection(k, y, &mut ext),
+                (None, Some(law)) => {
+                    law.static_deflection(p0, rigid_pressure_ss(s, y[0], y[3], y[4], y[5]))
+                }
+                (None, None) => unreachable!("two-field law"),
+            };
         }
         for i in 1..nn - 1 {
             p[i] = zf[2 * (i - 1)];
             d[i] = zf[2 * (i - 1) + 1];
+        }
+    }
+
+    /// Set the deflections of the field unknowns `zf` to the law's steady
+    /// response to their pressures (the layer law: exactly its law rows).
+    pub(crate) fn static_deflections(&self, zf: &mut [f64], y: &[f64]) {
+        let nn = self.grid.len();
+        let g = &self.grid;
+        let mut buf = Vec::new();
+        self.fields2(zf, y, &mut buf);
+        let pp = &buf[..nn];
+        let mut p_ext = Vec::new();
+        if let Some(lg) = &self.layer {
+            lg.extended(pp, y, &mut p_ext);
+        }
+        for i in 1..nn - 1 {
+            zf[2 * (i - 1) + 1] = match self.wall.local(self.kappa) {
+                Some(law) => {
+                    let p_ss =
+                        ((pp[i + 1] - pp[i]) / g.d[i] - (pp[i] - pp[i - 1]) / g.d[i - 1]) / g.w[i];
+                    law.static_deflection(pp[i], p_ss)
+                }
+                None => self.kappa * self.layer_deflection(i, pp, &p_ext),
+            };
         }
     }
 
@@ -93,7 +132,11 @@ impl Film {
     fn field_rows(&self, p: &[f64], d: &[f64], y: &[f64], out: &mut [f64]) -> Option<(f64, f64)> {
         let g = &self.grid;
         let nn = g.len();
-        let law = self.law();
+        let law = self.wall.local(self.kappa);
+        let mut p_ext = Vec::new();
+        if let Some(lg) = &self.layer {
+            lg.extended(p, y, &mut p_ext);
+        }
         let (delta, dd, xd) = (y[0], y[3], y[4]);
         let w = y[5] - y[4];
         let flux = |f: usize| -> Option<f64> {
@@ -119,7 +162,10 @@ impl Film {
                 r,
                 x_dot: xd,
             };
-            out[2 * (i - 1)] = law.row(&x);
+            out[2 * (i - 1)] = match law {
+                Some(law) => law.row(&x),
+                None => g.w[i] * (d[i] - self.kappa * self.layer_deflection(i, p, &p_ext)),
+            };
             prev = cur;
         }
         Some((first, prev))
@@ -153,7 +199,7 @@ impl Film {
     /// Mass diagonal of the two-field system.
     pub(crate) fn mass2(&self) -> Vec<f64> {
         let nb = self.grid.len() - 2;
-        let m = self.law().mass();
+        let m = self.wall.local(self.kappa).map_or(0.0, |l| l.mass());
         let mut out = vec![1.0; 2 * nb + K];
         for i in 0..nb {
             let w = self.grid.w[i + 1];
@@ -182,6 +228,24 @@ impl Film {
         let nb = self.grid.len() - 2;
         let n = 2 * nb;
         let m = z.len();
+        // the layer's law rows are dense in P: exact, not by colored differences
+        let r0 = usize::from(self.layer.is_some());
+        if let Some(lg) = &self.layer {
+            let g = &self.grid;
+            for i in 0..nb {
+                let q = 4 * i;
+                for blk in [&mut jac.lo, &mut jac.di, &mut jac.up] {
+                    blk[q] = 0.0;
+                    blk[q + 1] = 0.0;
+                }
+                jac.di[q + 1] = g.w[i + 1];
+                let wk = g.w[i + 1] * self.kappa;
+                for j in 0..nb {
+                    let e = lg.grid_entry(i + 1, j + 1) + if i == j { 1.0 } else { 0.0 };
+                    jac.law_p[i * nb + j] = -wk * e;
+                }
+            }
+        }
         for color in 0..3 {
             for comp in 0..2 {
                 w.zz[..m].copy_from_slice(z);
@@ -195,7 +259,7 @@ impl Film {
                 for j in (color..nb).step_by(3) {
                     let e = w.zz[2 * j + comp] - z[2 * j + comp];
                     for i in j.saturating_sub(1)..(j + 2).min(nb) {
-                        for r in 0..2 {
+                        for r in r0..2 {
                             let v = (w.f1[2 * i + r] - f0[2 * i + r]) / e;
                             let q = 4 * i + 2 * r + comp;
                             if i + 1 == j {
@@ -340,10 +404,11 @@ impl Film {
         let mut z = vec![0.0; m];
         z[..n].copy_from_slice(zf);
         z[n..n + 6].copy_from_slice(&y[..6]);
-        let mut jac = Jac::zeros_blocks(nb, 2);
+        let mut jac = self.jac_zeros();
         let mut work = TwoWork::new(m);
         let mut f0 = vec![0.0; m];
         let mut bt = BlockTri::new(nb);
+        let mut dense = self.layer.as_ref().map(|_| LawLu::new(nb, 0));
         let mut mass = vec![0.0; n];
         if only_algebraic {
             // freeze the deflections: an identity row for every d_i
@@ -373,10 +438,17 @@ impl Film {
                 }
             }
             // (mass - J) dz = F with shift 1 on the frozen rows only: dz = -J^-1 F
-            if !bt.factor(&jac.lo, &jac.di, &jac.up, &mass, 1.0) {
-                return None;
+            if let Some(lu) = dense.as_mut() {
+                if only_algebraic || !lu.factor(&jac, &mass, 1.0) {
+                    return None;
+                }
+                lu.solve(&mut dz);
+            } else {
+                if !bt.factor(&jac.lo, &jac.di, &jac.up, &mass, 1.0) {
+                    return None;
+                }
+                bt.solve(&mut dz);
             }
-            bt.solve(&mut dz);
             let step = dz.iter().map(|v| v.abs()).fold(0.0, f64::max);
             let zmax = z[..n].iter().map(|v| v.abs()).fold(0.0, f64::max);
             let mut lam = 1.0;

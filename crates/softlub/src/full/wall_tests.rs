@@ -291,3 +291,145 @@ fn kelvin_voigt_torque_free_spin() {
     let rel = (t.theta_dot - w.theta_dot - exact) / exact;
     assert!(rel.abs() < 1e-2, "{rel}");
 }
+
+/// The bonded layer of thickness `t` and Poisson ratio `nu`.
+fn layer(thickness: f64, poisson: f64) -> WallLaw {
+    WallLaw::Layer { thickness, poisson }
+}
+
+/// `R = kappa_inc / kappa = (lambda + 2 mu) T^2 / (3 mu) = 2 (1 - nu) / (1 - 2 nu) T^2 / 3`
+/// (docs/wall-laws.md; `units::wall_law`), and the Poisson ratio giving `R`.
+fn poisson_for(r: f64, t: f64) -> f64 {
+    // 2 (1 - nu) / (1 - 2 nu) = 3 R / T^2 =: q  =>  nu = (q - 2) / (2 q - 2)
+    let q = 3.0 * r / (t * t);
+    (q - 2.0) / (2.0 * q - 2.0)
+}
+
+/// The layer law's Jacobian (dense exact law rows, colored differences for
+/// the volume rows, finite differences in the rigid-body columns) equals a
+/// dense central-difference Jacobian.
+#[test]
+fn layer_jacobian_matches_finite_differences() {
+    for wall in [layer(0.5, 0.3), layer(0.05, 0.45)] {
+        let worst = jacobian_error(wall);
+        assert!(
+            worst < 2e-5,
+            "{wall:?}: worst relative Jacobian error {worst}"
+        );
+    }
+}
+
+/// Fluid volume conservation in a `layer` run (thin and thick layers), to
+/// solver round-off, as for the local laws.
+#[test]
+fn fluid_volume_is_conserved_for_the_layer() {
+    // the thick layer is stiffer at the contact scale: it touches at T = 1.26
+    for (wall, t_end) in [(layer(0.3, 0.3), 2.0), (layer(2.0, 0.2), 1.0)] {
+        let r = run_law(wall, 0.2, t_end, 101);
+        assert_eq!(r.trajectory.stop.reason.name(), "end_time", "{wall:?}");
+        assert!(
+            r.mass_defect < 1e-10,
+            "{wall:?}: mass defect {}",
+            r.mass_defect
+        );
+    }
+}
+
+/// A thin compressible layer is the Winkler wall: the steady forces of the
+/// layer law tend to the Winkler scheme's as `T -> 0` at `nu = 0.3`, like
+/// `T^2` (the kernel's `G - 1 = O((kT)^2)`, `layer::tests`): the differences at
+/// `T = 0.04` and `0.02` are in the ratio 4. At `T -> 0` the discrete laws
+/// coincide (`B -> 0`), so no discretisation error separates them.
+#[test]
+fn layer_tends_to_winkler_for_a_thin_compressible_layer() {
+    let g = grid(201, 20.0);
+    let kappa = 0.05;
+    let w = steady_forces_on(&WallLaw::Winkler, 1.0, 1.0, 0.3, kappa, 0.1, &g).unwrap();
+    let diff = |t: f64| {
+        let f = steady_forces_on(&layer(t, 0.3), 1.0, 1.0, 0.3, kappa, 0.1, &g).unwrap();
+        let rel = |a: f64, b: f64| (a - b) / b;
+        [
+            rel(f.full.d_perp, w.full.d_perp),
+            rel(f.full.d_p_par, w.full.d_p_par),
+            rel(f.full.d_sigma_par, w.full.d_sigma_par),
+        ]
+    };
+    let (e1, e2) = (diff(0.04), diff(0.02));
+    assert!(e1[0].abs() < 1e-2 && e1[0].abs() > 1e-6, "{e1:?}");
+    let ratio = e1[0] / e2[0];
+    assert!((ratio - 4.0).abs() < 0.3, "O(T^2): {e1:?} {e2:?}");
+    let e3 = diff(1e-3);
+    for c in e3 {
+        assert!(c.abs() < 1e-4, "T = 1e-3: {e3:?}");
+    }
+}
+
+/// A thin layer as `nu -> 1/2` is the incompressible wall: with
+/// `kappa = kappa_inc / R` the layer's lift tends to the incompressible
+/// law's at `kappa_inc`. The remainder is `O(1/R)` (the layer's Winkler part,
+/// `(3 pi / 8) kappa` against `(45 pi / 16) kappa_inc`, a relative `2 / (15 R)`,
+/// docs/wall-laws.md) plus the kernel's `O((kT)^2)` (at `nu = 1/2`,
+/// `G = R k^2 (1 - 9 (kT)^2 / 5 + ...)`, from the closed form): the errors at
+/// `R = 10, 20, 40` have successive differences in the ratio 2 with the
+/// coefficient 2/15, and the remainder extrapolated to `R -> inf` falls like
+/// `T^2` (ratio 4 from `T = 0.05` to `0.025`).
+#[test]
+fn layer_tends_to_incompressible_as_poisson_tends_to_half() {
+    let g = grid(201, 20.0);
+    let kappa_inc = 0.01;
+    let inc = steady_forces_on(&WallLaw::Incompressible, 1.0, 1.0, 0.0, kappa_inc, 0.1, &g)
+        .unwrap()
+        .full
+        .d_perp;
+    let err = |r: f64, t: f64| {
+        let f = steady_forces_on(
+            &layer(t, poisson_for(r, t)),
+            1.0,
+            1.0,
+            0.0,
+            kappa_inc / r,
+            0.1,
+            &g,
+        )
+        .unwrap();
+        (f.full.d_perp - inc) / inc
+    };
+    let (e1, e2, e3) = (err(10.0, 0.05), err(20.0, 0.05), err(40.0, 0.05));
+    let ratio = (e1 - e2) / (e2 - e3);
+    assert!((ratio - 2.0).abs() < 0.2, "{e1} {e2} {e3}: ratio {ratio}");
+    let c = (e1 - e2) * 20.0;
+    assert!((c - 2.0 / 15.0).abs() < 0.02, "1/R coefficient {c}");
+    let rest1 = e3 - (e2 - e3);
+    let (f2, f3) = (err(20.0, 0.025), err(40.0, 0.025));
+    let rest2 = f3 - (f2 - f3);
+    assert!(rest2.abs() < 0.015, "remainder at T = 0.025: {rest2}");
+    let q = rest1 / rest2;
+    assert!((3.3..4.7).contains(&q), "O(T^2) remainder: {rest1} {rest2}");
+}
+
+/// Small-compliance lift of the layer law (`T = 0.5`, `nu = 0.3`, a layer
+/// neither thin nor thick) against the quadrature of the first-order formula
+/// `D_perp / kappa = int (3 s delta0 P0_s / h - 6 W s delta0 / h^3) ds`,
+/// `delta0 = K[P0]` (docs/wall-laws.md), computed by Parseval in Fourier
+/// space: the lift is even in the speed, so the relative error is `O(kappa^2)`
+/// (successive differences at kappa, 2 kappa, 3 kappa in the ratio 5 : 3)
+/// above the discretisation error.
+#[test]
+fn layer_small_compliance_lift() {
+    let g = grid(401, 40.0);
+    let wall = layer(0.5, 0.3);
+    let rel = |kappa: f64| {
+        let f = steady_forces_on(&wall, 1.0, 1.0, 0.0, kappa, 0.1, &g).unwrap();
+        let first = f.asymptotic.d_perp;
+        assert!(first > 0.0, "{first}");
+        (f.full.d_perp - first) / first
+    };
+    let k = 1e-3;
+    let (e1, e2, e3) = (rel(k), rel(2.0 * k), rel(3.0 * k));
+    let ratio = (e3 - e2) / (e2 - e1);
+    assert!(e1.abs() < 5e-3, "{e1}");
+    assert!(
+        (ratio - 5.0 / 3.0).abs() < 0.15,
+        "{e1} {e2} {e3}: ratio {ratio}"
+    );
+}

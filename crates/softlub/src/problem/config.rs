@@ -103,7 +103,7 @@ pub struct RunConfig {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub full_rtol: Option<f64>,
     /// Full model: wall law, `winkler` (default), `incompressible`,
-    /// `kelvin-voigt`, `poroelastic` (see `docs/wall-laws.md`).
+    /// `kelvin-voigt`, `poroelastic`, `layer` (see `docs/wall-laws.md`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wall: Option<String>,
     /// Kelvin–Voigt wall: relaxation time `tau` (paper's time unit).
@@ -118,6 +118,12 @@ pub struct RunConfig {
     /// Poroelastic wall: `beta_m = beta (2 mu + lambda)`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub beta_m: Option<f64>,
+    /// Bonded layer: thickness `T` in contact lengths `sqrt(2 r delta_0)`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<f64>,
+    /// Bonded layer: Poisson ratio `nu`, `[0, 0.5)`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<f64>,
     /// SI inputs: replace the dimensionless parameters and initial state
     /// (see `docs/units.md`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -187,6 +193,8 @@ impl RunConfig {
             tau_p: o.tau_p.or(self.tau_p),
             phi: o.phi.or(self.phi),
             beta_m: o.beta_m.or(self.beta_m),
+            thickness: o.thickness.or(self.thickness),
+            poisson: o.poisson.or(self.poisson),
             physical: match (self.physical, o.physical) {
                 (Some(a), Some(b)) => Some(a.overlay(b)),
                 (a, b) => b.or(a),
@@ -308,6 +316,8 @@ impl RunConfig {
             self.tau_p,
             self.phi,
             self.beta_m,
+            self.thickness,
+            self.poisson,
         )?;
         if let Some(wl) = conversion.as_ref().and_then(|c| c.wall_laws()) {
             // the coating's own compliance for the chosen law and its relaxation time
@@ -419,6 +429,14 @@ impl Problem {
             },
             beta_m: match self.full.wall {
                 WallLaw::Poroelastic { beta_m, .. } => Some(beta_m),
+                _ => None,
+            },
+            thickness: match self.full.wall {
+                WallLaw::Layer { thickness, .. } => Some(thickness),
+                _ => None,
+            },
+            poisson: match self.full.wall {
+                WallLaw::Layer { poisson, .. } => Some(poisson),
                 _ => None,
             },
             physical: self.physical.clone(),

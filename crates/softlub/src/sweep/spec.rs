@@ -303,5 +303,21 @@ mod tests {
             serde_json::from_str(&serde_json::to_string(&kv.definition).unwrap()).unwrap();
         assert_eq!(back, kv.definition);
         assert_eq!(back.hash(), kv.hash);
+        // the layer's parameters are part of the definition and its hash
+        let la = |t: f64| {
+            spec(WallLaw::Layer {
+                thickness: t,
+                poisson: 0.3,
+            })
+        };
+        let (l1, l2) = (la(0.1), la(0.2));
+        assert!(l1.hash != w.hash && l1.hash != kv.hash && l1.hash != l2.hash);
+        let text = serde_json::to_string(&l1.definition).unwrap();
+        assert!(
+            text.contains("\"thickness\":0.1") && text.contains("\"poisson\":0.3"),
+            "{text}"
+        );
+        let back: Definition = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.hash(), l1.hash);
     }
 }

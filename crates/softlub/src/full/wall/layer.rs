@@ -20,7 +20,19 @@
 //! In units of the thin compressible compliance `h_s / (lambda + 2 mu)`,
 //! `G(t, nu) = (lambda + 2 mu) C(k) / h_s` with `t = k h_s`, and in the paper's
 //! scaling the deflection is `d_k = kappa G(k T, nu) P_k` (`T = h_s / l`,
-//! `kappa` the Winkler compliance). Limits (tested):
+//! `kappa` the Winkler compliance).
+//!
+//! The system solved in closed form (its exponentials are `e^(+-kz)`, `z e^(+-kz)`)
+//! gives the classical bonded-layer compliance, with `t = k h_s`,
+//!
+//! ```text
+//! mu C / h_s = ((1 - nu) / t) ((3 - 4 nu) sinh 2t - 2t) / ((3 - 4 nu) cosh 2t + 2 t^2 + 5 - 12 nu + 8 nu^2),
+//! ```
+//!
+//! which [`layer_kernel_mu`] evaluates; the matrix exponential of the
+//! system agrees with it to 1e-10 for `nu <= 0.49` (tested) but loses its
+//! digits as `nu -> 1/2` (entries of order `lambda / mu`), where the closed
+//! form stays exact. Limits (tested):
 //!
 //! - thin layer, `t -> 0`: `G -> 1` (the Winkler law `d = kappa P`);
 //! - thin layer, `nu -> 1/2`: `mu C -> h_s t^2 / 3`, i.e. `d = -kappa_inc P_XX`
@@ -29,6 +41,7 @@
 //!   `2 (1 - nu^2) / (E k)`.
 
 /// `exp(M)` of a 4 x 4 matrix by scaling and squaring with a Taylor series.
+#[cfg(test)]
 fn expm4(m: [[f64; 4]; 4]) -> [[f64; 4]; 4] {
     let norm = m
         .iter()
@@ -68,14 +81,36 @@ pub fn half_space_kernel(t: f64, nu: f64) -> f64 {
 }
 
 /// Compliance kernel `mu C(k) / h_s` of the bonded layer at `t = k h_s`
-/// (shear-modulus units, finite as `nu -> 1/2`).
+/// (shear-modulus units, finite as `nu -> 1/2`), by the closed form of the
+/// module documentation.
 pub fn layer_kernel_mu(t: f64, nu: f64) -> f64 {
     let t = t.abs();
-    let lam = 2.0 * nu / (1.0 - 2.0 * nu); // lambda / mu
     if t > 18.0 {
         // half-space to relative 1e-13 (the layer's correction is O(t^2 e^(-2t)))
         return (1.0 - nu) / t;
     }
+    let x = 2.0 * t;
+    // sinh(x) - x without cancellation at small x
+    // (sinh(x) - x) / t without cancellation (or division by zero) at small x
+    let sh_minus_over_t = if x < 0.5 {
+        let x2 = x * x;
+        x2 / 3.0 * (1.0 + x2 / 20.0 * (1.0 + x2 / 42.0 * (1.0 + x2 / 72.0 * (1.0 + x2 / 110.0))))
+    } else {
+        (x.sinh() - x) / t
+    };
+    let a = 3.0 - 4.0 * nu;
+    // ((3 - 4 nu) sinh 2t - 2t) / t
+    let num_over_t = a * sh_minus_over_t + 4.0 * (1.0 - 2.0 * nu);
+    let den = a * x.cosh() + 2.0 * t * t + 5.0 - 12.0 * nu + 8.0 * nu * nu;
+    (1.0 - nu) * num_over_t / den
+}
+
+/// `mu C / h_s` from the matrix exponential of the Navier system (the
+/// derivation; a check of the closed form away from `nu = 1/2`).
+#[cfg(test)]
+fn layer_kernel_mu_expm(t: f64, nu: f64) -> f64 {
+    let t = t.abs();
+    let lam = 2.0 * nu / (1.0 - 2.0 * nu); // lambda / mu
     if t < 1e-12 {
         return 1.0 / (lam + 2.0);
     }
@@ -140,6 +175,29 @@ mod tests {
     /// A thick layer is the half-space, C = 2 (1 - nu^2) / (E k), with an
     /// exponentially small correction; the switch to the half-space formula
     /// at t = 18 is continuous.
+    #[test]
+    fn closed_form_is_the_matrix_exponential() {
+        for nu in [0.0, 0.3, 0.45, 0.49] {
+            for t in [1e-3, 0.05, 0.3, 1.0, 3.0, 10.0, 17.9] {
+                let (a, b) = (layer_kernel_mu(t, nu), layer_kernel_mu_expm(t, nu));
+                assert!((a / b - 1.0).abs() < 1e-10, "nu {nu} t {t}: {a} vs {b}");
+            }
+        }
+    }
+
+    /// Near `nu = 1/2` the closed form keeps the incompressible limit at
+    /// every `t`: `mu C / h_s -> t^2/3` for `t -> 0`, smooth in `nu` at `t = 3`.
+    #[test]
+    fn closed_form_is_smooth_near_incompressibility() {
+        let (a, b) = (
+            layer_kernel_mu(3.0, 0.5 - 1e-6),
+            layer_kernel_mu(3.0, 0.5 - 1e-9),
+        );
+        assert!((a / b - 1.0).abs() < 1e-5, "{a} {b}");
+        let k = layer_kernel_mu(1e-3, 0.5 - 1e-12);
+        assert!((k / (1e-6 / 3.0) - 1.0).abs() < 1e-4, "{k}");
+    }
+
     #[test]
     fn thick_layer_is_the_half_space() {
         for nu in [0.2, 0.49] {

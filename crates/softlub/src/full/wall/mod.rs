@@ -16,6 +16,9 @@
 //!   undrained (`kappa beta_m / phi`) and drained (`(1 - phi) kappa`)
 //!   compliances of section V (role of poroelasticity):
 //!   `d + tau_p d_T = (1 - phi) kappa P + tau_p (beta_m kappa / phi) P_T`.
+//! - [`WallLaw::Layer`]: a bonded elastic layer of any thickness `T` and
+//!   Poisson ratio `nu`, `d_k = kappa G(k T, nu) P_k` with the exact plane-strain
+//!   kernel of [`layer`] (non-local).
 //!
 //! How a law enters the discretisation: the Winkler law keeps the pressure
 //! as the only field (the model of [`crate::full`]); every other local law
@@ -26,6 +29,7 @@
 
 mod incompressible;
 pub mod layer;
+pub(crate) mod layer_grid;
 mod lift_curve;
 mod small_compliance;
 mod standard_solid;
@@ -65,10 +69,20 @@ pub enum WallLaw {
         /// drained P-wave modulus, in (0, inf) (small for a soft matrix).
         beta_m: f64,
     },
+    /// Bonded linear-elastic layer under plane strain, of any thickness:
+    /// `d_k = kappa G(k T, nu) P_k` in Fourier space ([`layer::layer_kernel`]);
+    /// `kappa` is the layer's Winkler compliance, so a thin compressible layer
+    /// is [`WallLaw::Winkler`].
+    Layer {
+        /// Thickness `T = h_s / sqrt(2 r delta_0)` in contact lengths, in (0, 1e3].
+        thickness: f64,
+        /// Poisson ratio `nu` of the layer, in [0, 0.5).
+        poisson: f64,
+    },
 }
 
 /// Names accepted by [`WallLaw::from_name`] (the `--wall` values).
-pub const WALL_NAMES: &str = "winkler, incompressible, kelvin-voigt, poroelastic";
+pub const WALL_NAMES: &str = "winkler, incompressible, kelvin-voigt, poroelastic, layer";
 
 /// Parameters a law may take besides kappa, for [`WallLaw::from_name`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,6 +95,10 @@ pub struct WallParams {
     pub phi: f64,
     /// Poroelastic `beta_m = beta (2 mu + lambda)`. Default 0.1.
     pub beta_m: f64,
+    /// Layer thickness `T` in contact lengths. Default 0.1.
+    pub thickness: f64,
+    /// Layer Poisson ratio `nu`. Default 0.3.
+    pub poisson: f64,
 }
 
 impl Default for WallParams {
@@ -90,6 +108,8 @@ impl Default for WallParams {
             tau_p: 1.0,
             phi: 0.3,
             beta_m: 0.1,
+            thickness: 0.1,
+            poisson: 0.3,
         }
     }
 }
@@ -108,6 +128,10 @@ impl WallLaw {
                 tau_p: p.tau_p,
                 phi: p.phi,
                 beta_m: p.beta_m,
+            },
+            "layer" => WallLaw::Layer {
+                thickness: p.thickness,
+                poisson: p.poisson,
             },
             other => {
                 return Err(Error::Inconsistent(format!(
@@ -131,6 +155,8 @@ impl WallLaw {
         tau_p: Option<f64>,
         phi: Option<f64>,
         beta_m: Option<f64>,
+        thickness: Option<f64>,
+        poisson: Option<f64>,
     ) -> Result<Self> {
         let name = name.unwrap_or("winkler");
         for (key, given, owner) in [
@@ -138,6 +164,8 @@ impl WallLaw {
             ("tau_p", tau_p.is_some(), "poroelastic"),
             ("phi", phi.is_some(), "poroelastic"),
             ("beta_m", beta_m.is_some(), "poroelastic"),
+            ("thickness", thickness.is_some(), "layer"),
+            ("poisson", poisson.is_some(), "layer"),
         ] {
             if given && name != owner {
                 return Err(Error::Inconsistent(format!(
@@ -153,6 +181,8 @@ impl WallLaw {
                 tau_p: tau_p.unwrap_or(d.tau_p),
                 phi: phi.unwrap_or(d.phi),
                 beta_m: beta_m.unwrap_or(d.beta_m),
+                thickness: thickness.unwrap_or(d.thickness),
+                poisson: poisson.unwrap_or(d.poisson),
             },
         )
     }
@@ -164,6 +194,7 @@ impl WallLaw {
             WallLaw::Incompressible => "incompressible",
             WallLaw::KelvinVoigt { .. } => "kelvin-voigt",
             WallLaw::Poroelastic { .. } => "poroelastic",
+            WallLaw::Layer { .. } => "layer",
         }
     }
 
@@ -171,7 +202,8 @@ impl WallLaw {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming `tau`, `tau_p` (outside `[0, 1e12]`),
-    /// `phi` (outside `(0, 1)`) or `beta_m` (outside `(0, 1e6]`).
+    /// `phi` (outside `(0, 1)`), `beta_m` (outside `(0, 1e6]`), `thickness`
+    /// (outside `(0, 1e3]`) or `poisson` (outside `[0, 0.5)`).
     pub fn validate(&self) -> Result<()> {
         match *self {
             WallLaw::Winkler | WallLaw::Incompressible => Ok(()),
@@ -182,6 +214,11 @@ impl WallLaw {
                 check("tau_p", tau_p, "[0, 1e12]", |t| (0.0..=1e12).contains(&t))?;
                 check("phi", phi, "(0, 1)", |v| v > 0.0 && v < 1.0)?;
                 check("beta_m", beta_m, "(0, 1e6]", |v| v > 0.0 && v <= 1e6)?;
+                Ok(())
+            }
+            WallLaw::Layer { thickness, poisson } => {
+                check("thickness", thickness, "(0, 1e3]", |t| t > 0.0 && t <= 1e3)?;
+                check("poisson", poisson, "[0, 0.5)", |v| (0.0..0.5).contains(&v))?;
                 Ok(())
             }
         }
@@ -197,10 +234,11 @@ impl WallLaw {
     }
 
     /// The local law of a two-field discretisation at compliance `kappa`
-    /// (`None` for Winkler, which has its own one-field discretisation).
+    /// (`None` for Winkler, which has its own one-field discretisation, and
+    /// for the non-local layer, see [`layer_grid`]).
     pub(crate) fn local(&self, kappa: f64) -> Option<Local> {
         match *self {
-            WallLaw::Winkler => None,
+            WallLaw::Winkler | WallLaw::Layer { .. } => None,
             WallLaw::Incompressible => Some(Local::Incompressible(Incompressible { kappa })),
             WallLaw::KelvinVoigt { tau } => {
                 Some(Local::Solid(StandardSolid::kelvin_voigt(kappa, tau)))
@@ -214,12 +252,19 @@ impl WallLaw {
     /// Steady compliance: the deflection per unit pressure of a uniform
     /// steady load (`kappa` for Winkler and Kelvin–Voigt, `(1 - phi) kappa`
     /// for the drained poroelastic wall, 0 for the incompressible layer,
-    /// which does not deflect under a uniform load).
+    /// which does not deflect under a uniform load; `kappa G(0) = kappa` for
+    /// the bonded layer).
     pub fn static_compliance(&self, kappa: f64) -> f64 {
         match self.local(kappa) {
             None => kappa,
             Some(l) => l.static_deflection(1.0, 0.0),
         }
+    }
+
+    /// Whether the law is non-local (the bonded layer): its deflection at a
+    /// node depends on the pressure everywhere.
+    pub fn is_nonlocal(&self) -> bool {
+        matches!(self, WallLaw::Layer { .. })
     }
 }
 
@@ -292,7 +337,13 @@ mod tests {
 
     #[test]
     fn names_round_trip_and_bad_values_name_the_field() {
-        for name in ["winkler", "incompressible", "kelvin-voigt", "poroelastic"] {
+        for name in [
+            "winkler",
+            "incompressible",
+            "kelvin-voigt",
+            "poroelastic",
+            "layer",
+        ] {
             let law = WallLaw::from_name(name, &WallParams::default()).unwrap();
             assert_eq!(law.name(), name);
         }
@@ -316,6 +367,39 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("phi = 1.5"), "{e}");
+        for (p, what) in [
+            (
+                WallParams {
+                    poisson: 0.7,
+                    ..WallParams::default()
+                },
+                "poisson = 0.7",
+            ),
+            (
+                WallParams {
+                    thickness: 0.0,
+                    ..WallParams::default()
+                },
+                "thickness = 0",
+            ),
+        ] {
+            let e = WallLaw::from_name("layer", &p).unwrap_err().to_string();
+            assert!(e.contains(what), "{e}");
+        }
+        let e = WallLaw::from_name(
+            "layer",
+            &WallParams {
+                poisson: 0.5,
+                ..WallParams::default()
+            },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("[0, 0.5)"), "{e}");
+        let e = WallLaw::from_keys(Some("winkler"), None, None, None, None, Some(0.1), None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("thickness applies to wall = layer"), "{e}");
     }
 
     /// The two poroelastic ends are the two mappings of kappa of section V.

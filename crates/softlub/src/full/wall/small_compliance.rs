@@ -20,7 +20,9 @@ use crate::full::Forces;
 
 /// Rigid drags (Appendix A) plus the law's first-order steady correction.
 /// For the Kelvin–Voigt and poroelastic laws the correction is the expansion
-/// in `a = tau X_G'` to `O(a^2)` (valid for `a^2 << Delta`).
+/// in `a = tau X_G'` to `O(a^2)` (valid for `a^2 << Delta`); for the bonded
+/// layer the lift is a quadrature of the kernel (no tangential drag at first
+/// order).
 pub fn first_order_drags(
     wall: &WallLaw,
     delta: f64,
@@ -34,6 +36,14 @@ pub fn first_order_drags(
         WallLaw::Winkler => winkler(delta, x_dot, theta_dot, epsilon),
         WallLaw::Incompressible => incompressible(delta, x_dot, theta_dot),
         WallLaw::KelvinVoigt { tau } => kelvin_voigt(delta, x_dot, theta_dot, tau, epsilon),
+        WallLaw::Layer { thickness, poisson } => Forces {
+            // an even kernel keeps the parity of Winkler's: no tangential drag
+            d_perp: super::layer_grid::layer_first_order_lift(delta, theta_dot - x_dot, |k| {
+                super::layer::layer_kernel(k * thickness, poisson)
+            }),
+            d_p_par: 0.0,
+            d_sigma_par: 0.0,
+        },
         WallLaw::Poroelastic { tau_p, phi, beta_m } => {
             let (kd, ku) = (1.0 - phi, beta_m / phi);
             let a = winkler(delta, x_dot, theta_dot, epsilon);
