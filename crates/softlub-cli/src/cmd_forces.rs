@@ -80,7 +80,8 @@ impl ForcesArgs {
 }
 
 /// The laws drawn by `--plot-lift` (Kelvin–Voigt and poroelastic with the
-/// given `--tau` / `--tau-p`, defaults 0.1 and 1).
+/// given `--tau` / `--tau-p`, defaults 0.1 and 1; the layer with the given
+/// `--thickness` / `--poisson`, defaults 0.1 and 0.3).
 fn plotted_laws(a: &ForcesArgs) -> Vec<WallLaw> {
     let d = softlub::full::wall::WallParams::default();
     vec![
@@ -93,6 +94,10 @@ fn plotted_laws(a: &ForcesArgs) -> Vec<WallLaw> {
             tau_p: a.wall.tau_p.unwrap_or(d.tau_p),
             phi: a.wall.phi.unwrap_or(d.phi),
             beta_m: a.wall.beta_m.unwrap_or(d.beta_m),
+        },
+        WallLaw::Layer {
+            thickness: a.wall.thickness.unwrap_or(d.thickness),
+            poisson: a.wall.poisson.unwrap_or(d.poisson),
         },
     ]
 }

@@ -307,7 +307,13 @@ fn forces_plot_lift_draws_every_law() {
     ]);
     assert_eq!(code, 0, "{err}");
     let svg = std::fs::read_to_string(&out).unwrap();
-    for law in ["winkler", "incompressible", "kelvin-voigt", "poroelastic"] {
+    for law in [
+        "winkler",
+        "incompressible",
+        "kelvin-voigt",
+        "poroelastic",
+        "layer",
+    ] {
         assert!(svg.contains(law), "{law} missing from the lift figure");
     }
     assert!(svg.contains("small-κ limit"));
@@ -328,7 +334,13 @@ fn forces_plot_lift_draws_every_law() {
 /// (docs/wall-laws.md).
 #[test]
 fn forces_wall_laws_and_torque_free_spin() {
-    for wall in ["winkler", "incompressible", "kelvin-voigt", "poroelastic"] {
+    for wall in [
+        "winkler",
+        "incompressible",
+        "kelvin-voigt",
+        "poroelastic",
+        "layer",
+    ] {
         let v = json(&["forces", "--wall", wall, "--kappa", "0.05", "--json"]);
         assert_eq!(v["input"]["wall"], wall);
         let lift = v["d_perp"].as_f64().unwrap();
@@ -359,6 +371,61 @@ fn forces_wall_laws_and_torque_free_spin() {
     let (code, _, err) = softlub(&["run", "--wall", "incompressible"]);
     assert_ne!(code, 0);
     assert!(err.contains("model = full"), "{err}");
+}
+
+/// `run --model full --wall layer` integrates on a bonded layer (a thin
+/// compressible one is close to the Winkler wall), `forces --wall layer`
+/// takes `--thickness` and `--poisson`, and a Poisson ratio outside
+/// `[0, 0.5)` is refused with the flag, its value and the range.
+#[test]
+fn layer_wall_runs_and_refuses_a_bad_poisson_ratio() {
+    let delta = |extra: &[&str]| {
+        let v = fig2_full_to_t2(extra);
+        assert_eq!(v["stop"]["reason"], "end_time", "{extra:?}");
+        v["final"]["delta"].as_f64().unwrap()
+    };
+    let winkler = delta(&[]);
+    let thin = delta(&["--wall", "layer", "--thickness", "0.01", "--poisson", "0.3"]);
+    let thick = delta(&["--wall", "layer", "--thickness", "1", "--poisson", "0.3"]);
+    assert!(
+        (thin - winkler).abs() < 1e-3 * winkler.abs(),
+        "{thin} {winkler}"
+    );
+    assert!((thick - winkler).abs() > 1e-3, "{thick} {winkler}");
+    let v = json(&[
+        "forces",
+        "--wall",
+        "layer",
+        "--thickness",
+        "0.5",
+        "--poisson",
+        "0.45",
+        "--kappa",
+        "0.01",
+        "--json",
+    ]);
+    assert_eq!(v["input"]["wall"], "layer");
+    assert_eq!(v["input"]["thickness"], 0.5);
+    let (full, first) = (
+        v["d_perp"].as_f64().unwrap(),
+        v["asymptotic"]["d_perp"].as_f64().unwrap(),
+    );
+    assert!((full / first - 1.0).abs() < 0.05, "{full} {first}");
+    for cmd in ["run", "forces"] {
+        let mut args = vec![cmd, "--wall", "layer", "--poisson", "0.7"];
+        if cmd == "run" {
+            args.extend(["--model", "full"]);
+        }
+        let (code, _, err) = softlub(&args);
+        assert_ne!(code, 0);
+        assert!(
+            err.contains("poisson = 0.7") && err.contains("[0, 0.5)"),
+            "{cmd}: {err}"
+        );
+    }
+    let (code, _, err) = softlub(&["forces", "--thickness", "0.5"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("thickness applies to wall = layer"), "{err}");
 }
 
 /// `run --json` of Fig. 2 on the full model (N = 101) to T = 2, with `extra` flags.

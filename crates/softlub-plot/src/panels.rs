@@ -394,6 +394,11 @@ pub fn lift_figure(
             WallLaw::Poroelastic { tau_p, .. } => {
                 format!(r"poroelastic, $\tau_p$ = {}", number(tau_p))
             }
+            WallLaw::Layer { thickness, poisson } => format!(
+                r"layer, $T$ = {}, $\nu$ = {}",
+                number(thickness),
+                number(poisson)
+            ),
             l => l.name().to_string(),
         };
         if let Some(why) = &c.stopped {
@@ -409,7 +414,8 @@ pub fn lift_figure(
     }
     notes.push(
         "curves: full steady thin-film solutions; reference lines: the small-compliance closed forms \
-         (docs/wall-laws.md); the Kelvin-Voigt and poroelastic limits are the expansions in τ X_G′"
+         (docs/wall-laws.md); the Kelvin-Voigt and poroelastic limits are the expansions in τ X_G′, \
+         the layer's a quadrature of its kernel"
             .to_string(),
     );
     Figure {

@@ -49,7 +49,8 @@ def test_full_model_equals_cli_json(cli):
 
 @pytest.mark.parametrize("wall", [dict(wall="kelvin-voigt", tau=0.05),
                                   dict(wall="incompressible"),
-                                  dict(wall="poroelastic", tau_p=0.5, phi=0.3, beta_m=0.1)])
+                                  dict(wall="poroelastic", tau_p=0.5, phi=0.3, beta_m=0.1),
+                                  dict(wall="layer", thickness=0.5, poisson=0.45)])
 def test_wall_laws_equal_cli_json(cli, wall):
     # the wall-law keys of a run config are keywords, with the CLI's meaning
     args = dict(preset="fig2", model="full", t_end=0.5, n_grid=101, samples=11, **wall)

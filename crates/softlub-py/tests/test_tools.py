@@ -70,6 +70,19 @@ def test_forces_wall_laws_and_torque_free_equal_cli(cli):
         softlub.forces(tau=0.1)
 
 
+def test_forces_layer_equals_cli(cli):
+    want = cli("forces", "--kappa", 0.01, "--n-grid", 101, "--wall", "layer",
+               "--thickness", 0.5, "--poisson", 0.45, "--json")
+    got = softlub.forces(kappa=0.01, n_grid=101, wall="layer", thickness=0.5, poisson=0.45)
+    assert got == want
+    assert got["input"]["thickness"] == 0.5 and got["input"]["poisson"] == 0.45
+    with pytest.raises(softlub.ParameterError) as e:
+        softlub.forces(wall="layer", poisson=0.7)
+    assert (e.value.field, e.value.value, e.value.allowed) == ("poisson", 0.7, "[0, 0.5)")
+    with pytest.raises(softlub.InputError, match="thickness applies to wall = layer"):
+        softlub.forces(thickness=0.1)
+
+
 def test_forces_bad_input():
     with pytest.raises(softlub.ParameterError) as e:
         softlub.forces(-1.0, 1.0)

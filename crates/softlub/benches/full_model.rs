@@ -12,6 +12,10 @@
 //! - `fig5_trajectory_default`: one Fig. 5 sweep trajectory (t_end 50,
 //!   X_G'(0) = 2.1 and 2.5) with the default options, checked to be within
 //!   1e-3 of the grid-converged Delta(50) and X_G'(50).
+//! - `fig2_to_t10_wall`: Fig. 2 to T = 10 with the default grid on a Winkler
+//!   wall and on bonded layers (`layer`: T = 0.5, nu = 0.45; `layer-thin`:
+//!   T = 0.01, nu = 0.3, checked to end within 1e-3 of the Winkler Delta(10)),
+//!   the cost of the non-local law side by side (docs/wall-laws.md).
 //!
 //! So a fast wrong answer fails.
 use divan::{black_box, Bencher};
@@ -119,6 +123,48 @@ fn fig5_trajectory_default(b: Bencher, x_dot0: f64) {
         assert_eq!(r.trajectory.stop.reason, StopReason::EndTime);
         assert!(rel(s.delta, d_ref) < 1e-3, "Delta(50) = {}", s.delta);
         assert!(rel(s.x_g_dot, x_ref) < 1e-3, "X_G'(50) = {}", s.x_g_dot);
+        r.trajectory.stats
+    });
+}
+
+#[divan::bench(args = ["winkler", "layer-thin", "layer"], sample_count = 5)]
+fn fig2_to_t10_wall(b: Bencher, wall: &str) {
+    use softlub::full::WallLaw;
+    let c = Preset::Fig2.case();
+    let opts = SolveOptions {
+        t_end: 10.0,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    let law = match wall {
+        "winkler" => WallLaw::Winkler,
+        "layer-thin" => WallLaw::Layer {
+            thickness: 0.01,
+            poisson: 0.3,
+        },
+        _ => WallLaw::Layer {
+            thickness: 0.5,
+            poisson: 0.45,
+        },
+    };
+    let fo = FullOptions {
+        wall: law,
+        ..FullOptions::default()
+    };
+    let winkler = FullOptions::default();
+    let d_w = full::run(&c.params, c.initial, &opts, &winkler)
+        .unwrap()
+        .trajectory
+        .stop
+        .state
+        .delta;
+    b.bench(|| {
+        let r = full::run(black_box(&c.params), c.initial, &opts, &fo).unwrap();
+        assert_eq!(r.trajectory.stop.reason, StopReason::EndTime);
+        if wall == "layer-thin" {
+            let d = r.trajectory.stop.state.delta;
+            assert!((d - d_w).abs() < 1e-3, "Delta(10) = {d} vs Winkler {d_w}");
+        }
         r.trajectory.stats
     });
 }

@@ -327,6 +327,14 @@ impl RunConfig {
             if let (WallLaw::KelvinVoigt { .. }, Some(tau), None) = (wall, wl.tau, self.tau) {
                 wall = WallLaw::KelvinVoigt { tau };
             }
+            if let WallLaw::Layer { thickness, poisson } = wall {
+                // the coating's own thickness and Poisson ratio, unless given
+                wall = WallLaw::Layer {
+                    thickness: self.thickness.map_or(wl.thickness, |_| thickness),
+                    poisson: self.poisson.map_or(wl.poisson, |_| poisson),
+                };
+                wall.validate()?;
+            }
         }
         if wall != WallLaw::Winkler && model != ModelKind::Full {
             return Err(Error::Inconsistent(format!(

@@ -236,3 +236,42 @@ proptest! {
         prop_assert_eq!(&serde_json::from_str::<Problem>(&json).unwrap(), &p);
     }
 }
+
+/// The layer's config keys `thickness` and `poisson` beside `wall = "layer"`:
+/// they round-trip through TOML, a key of another law is refused, and a bad
+/// Poisson ratio names the key, its value and the allowed range.
+#[test]
+fn layer_wall_keys() {
+    let p = Problem::from_toml(
+        "preset = \"fig2\"\nmodel = \"full\"\nwall = \"layer\"\nthickness = 0.5\npoisson = 0.4\n",
+    )
+    .unwrap();
+    assert_eq!(
+        p.full.wall,
+        full::WallLaw::Layer {
+            thickness: 0.5,
+            poisson: 0.4
+        }
+    );
+    let back = Problem::from_toml(&p.to_toml()).unwrap();
+    assert_eq!(back.full.wall, p.full.wall);
+    let e = Problem::from_toml(
+        "preset = \"fig2\"\nmodel = \"full\"\nwall = \"kelvin-voigt\"\npoisson = 0.4\n",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("poisson applies to wall = layer"), "{e}");
+    let e = Problem::from_toml(
+        "preset = \"fig2\"\nmodel = \"full\"\nwall = \"layer\"\npoisson = 0.7\n",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("poisson") && e.contains("0.7") && e.contains("[0, 0.5)"),
+        "{e}"
+    );
+    let e = Problem::from_toml("preset = \"fig2\"\nwall = \"layer\"\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("needs model = full"), "{e}");
+}

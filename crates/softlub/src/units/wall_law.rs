@@ -111,11 +111,14 @@ impl WallLaws {
         }
     }
 
-    /// A warning when `law` is used outside its validity for this coating.
+    /// A warning when `law` is used outside its validity for this coating
+    /// (never for the bonded layer, whose kernel is exact).
     pub fn warning(&self, law: &WallLaw) -> Option<String> {
         let thick = self.thickness >= THIN_LAYER;
         let bad = match law {
             WallLaw::Incompressible => thick || self.compressibility <= 1.0 / COMPRESSIBLE_R,
+            // the exact kernel: valid at any thickness and Poisson ratio
+            WallLaw::Layer { .. } => false,
             _ => thick || self.compressibility >= COMPRESSIBLE_R,
         };
         bad.then(|| {
