@@ -164,7 +164,8 @@ impl FullOptions {
     /// [`crate::Error::InvalidParameter`] naming the field: `n_grid`, `half_width`,
     /// `core_width` (see [`GridOptions::validate`]), `snapshot time` (outside
     /// `[0, t_end]` or not increasing), `contact_gap` (outside `(0, 1)`),
-    /// `rtol` (outside `[1e-13, 1e-2]`), `atol` (<= 0).
+    /// `rtol` (outside `[1e-13, 1e-2]`), `atol` (<= 0), `n_grid` above 2001
+    /// with the layer law.
     pub fn validate(&self, t_end: f64) -> Result<()> {
         self.grid().validate()?;
         let mut prev = f64::NEG_INFINITY;
@@ -183,7 +184,8 @@ impl FullOptions {
         if let Some(a) = self.atol {
             check("atol", a, "(0, inf)", |a| a > 0.0)?;
         }
-        self.wall.validate()
+        self.wall.validate()?;
+        self.wall.check_grid(self.n_grid)
     }
 }
 

@@ -146,6 +146,7 @@ pub fn steady_forces_on(
     finite("x_dot", x_dot, "finite")?;
     finite("theta_dot", theta_dot, "finite")?;
     wall.validate()?;
+    wall.check_grid(grid.n_grid)?;
     let params = Params::new(0.0, 1.0, kappa, epsilon)?;
     let grid = Grid::new(grid)?;
     let y = [delta, 0.0, 0.0, 0.0, x_dot, theta_dot];

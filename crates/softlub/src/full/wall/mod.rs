@@ -261,6 +261,26 @@ impl WallLaw {
         }
     }
 
+    /// Largest grid of the non-local layer law, whose influence matrix and
+    /// LU are dense (`N^2` numbers, `N^3 / 3` operations a step).
+    pub const LAYER_MAX_GRID: usize = 2001;
+
+    /// Check that a grid of `n_grid` nodes suits the law.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `n_grid` above
+    /// [`Self::LAYER_MAX_GRID`] for the layer law.
+    pub fn check_grid(&self, n_grid: usize) -> Result<()> {
+        if self.is_nonlocal() && n_grid > Self::LAYER_MAX_GRID {
+            return Err(Error::InvalidParameter {
+                field: "n_grid",
+                value: n_grid as f64,
+                allowed: "[11, 2001] with wall = layer (dense influence matrix)",
+            });
+        }
+        Ok(())
+    }
+
     /// Whether the law is non-local (the bonded layer): its deflection at a
     /// node depends on the pressure everywhere.
     pub fn is_nonlocal(&self) -> bool {
@@ -400,6 +420,13 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("thickness applies to wall = layer"), "{e}");
+        let law = WallLaw::from_name("layer", &WallParams::default()).unwrap();
+        assert!(law.check_grid(2001).is_ok() && WallLaw::Winkler.check_grid(5001).is_ok());
+        let e = law.check_grid(2003).unwrap_err().to_string();
+        assert!(
+            e.contains("n_grid = 2003") && e.contains("wall = layer"),
+            "{e}"
+        );
     }
 
     /// The two poroelastic ends are the two mappings of kappa of section V.
