@@ -368,9 +368,9 @@ fn forces_wall_laws_and_torque_free_spin() {
     let (code, _, err) = softlub(&["forces", "--tau", "1"]);
     assert_ne!(code, 0);
     assert!(err.contains("tau applies to wall = kelvin-voigt"), "{err}");
-    // the Kelvin-Voigt wall has no asymptotic model, the rigid model no wall
-    for m in ["asymptotic", "rigid"] {
-        let (code, _, err) = softlub(&["run", "--model", m, "--wall", "kelvin-voigt"]);
+    // the poroelastic wall has no asymptotic model, the rigid model no wall
+    for (m, wall) in [("asymptotic", "poroelastic"), ("rigid", "kelvin-voigt")] {
+        let (code, _, err) = softlub(&["run", "--model", m, "--wall", wall]);
         assert_ne!(code, 0);
         assert!(err.contains("model = full"), "{m}: {err}");
     }
