@@ -881,7 +881,7 @@ async fn a_run_over_the_time_limit_is_stopped_not_left_running() {
 /// a Kelvin-Voigt wall and the asymptotic model on the incompressible layer
 /// (whose normal singular height is `((21/8) kappa xi)^(2/9)`,
 /// docs/wall-laws.md) give the library's summaries; a law the model does not
-/// take is a 400 naming the mismatch.
+/// take is a 422 (well-formed but inconsistent input) naming the mismatch.
 #[tokio::test]
 async fn run_takes_the_wall_law() {
     let kv = json!({"preset": "fig2", "model": "full", "n_grid": 101, "t_end": 0.5,
@@ -909,7 +909,7 @@ async fn run_takes_the_wall_law() {
     );
     let bad = json!({"preset": "fig2", "model": "rigid", "wall": "incompressible"});
     let (s, v) = call(&app(), "POST", "/api/run", bad).await;
-    assert_eq!(s, StatusCode::BAD_REQUEST, "{v}");
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{v}");
     assert!(
         v["error"]["message"]
             .as_str()
