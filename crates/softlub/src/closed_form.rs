@@ -143,28 +143,23 @@ impl NormalMode {
 ///
 /// `None` when there is no steady sliding state (alpha = 0, alpha = pi/2, or kappa = 0).
 pub fn u_inf(p: &Params) -> Option<f64> {
-    steady_sliding(&CYLINDER, p).map(|(u, _)| u)
+    steady_sliding_on(&CYLINDER, p).map(|(u, _)| u)
 }
 
 /// Terminal sliding height, Eq. (ssh):
 /// `Delta_inf = 3^(4/5)/4 kappa^(2/5) sin^(4/5)(alpha) / (xi^(2/5) eps^(2/5) cos^(2/5)(alpha))`.
 pub fn delta_inf(p: &Params) -> Option<f64> {
-    steady_sliding(&CYLINDER, p).map(|(_, d)| d)
-}
-
-/// The terminal sliding state `(U_inf, Delta_inf)` on the wall `g` (for the
-/// incompressible layer `Delta_inf^(7/2) = 135 kappa sin^2(alpha) / (64 eps xi cos(alpha))`).
-pub fn steady_sliding_on(g: &Coefficients, p: &Params) -> Option<(f64, f64)> {
-    steady_sliding(g, p)
+    steady_sliding_on(&CYLINDER, p).map(|(_, d)| d)
 }
 
 /// The steady sliding state `(U_inf, Delta_inf)` of Eq. (tdirect) without
 /// spin: the drag `T eps xi U / sqrt(Delta)` balances the drive
 /// `sqrt(eps/2) sin(alpha)`, so `U = A sqrt(Delta)`, and the soft lift
 /// `N kappa xi U^2 / Delta^(7/2)` balances the weight `cos(alpha)`, so
-/// `Delta^(q-1) = N kappa xi A^2 / cos(alpha)` (coefficients of `g`; for
-/// the paper's cylinder these are Eqs. (ssv) and (ssh)).
-fn steady_sliding(g: &Coefficients, p: &Params) -> Option<(f64, f64)> {
+/// `Delta^(q-1) = N kappa xi A^2 / cos(alpha)` (coefficients of the wall
+/// `g`: for the paper's cylinder Eqs. (ssv) and (ssh), for the incompressible
+/// layer `Delta_inf^(7/2) = 135 kappa sin^2(alpha) / (64 eps xi cos(alpha))`).
+pub fn steady_sliding_on(g: &Coefficients, p: &Params) -> Option<(f64, f64)> {
     let (s, c) = p.alpha().sin_cos();
     if s <= 0.0 || c <= 1e-15 || p.kappa() == 0.0 {
         return None;
@@ -315,7 +310,7 @@ impl Predictions {
     /// Every closed form on the wall `g` ([`Coefficients::on_wall`]).
     pub fn on(g: &'static Coefficients, p: &Params, sliding_speed: f64) -> Self {
         let de = delta_eq_on(g, p, sliding_speed);
-        let steady = steady_sliding(g, p);
+        let steady = steady_sliding_on(g, p);
         Self {
             delta_eq: de,
             sliding_speed,

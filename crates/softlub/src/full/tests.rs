@@ -58,6 +58,18 @@ fn tdirect(p: &Params, y0: [f64; 6], t_end: f64, steps: usize) -> [f64; 6] {
 }
 
 fn full_end(p: &Params, s: State, t_end: f64, n: usize, ip: InitialPressure) -> FullRun {
+    full_end_on(WallLaw::Winkler, p, s, t_end, n, ip)
+}
+
+/// [`full_end`] on the wall `wall`.
+fn full_end_on(
+    wall: WallLaw,
+    p: &Params,
+    s: State,
+    t_end: f64,
+    n: usize,
+    ip: InitialPressure,
+) -> FullRun {
     let opts = SolveOptions {
         t_end,
         output: Output::EndsOnly,
@@ -71,9 +83,24 @@ fn full_end(p: &Params, s: State, t_end: f64, n: usize, ip: InitialPressure) -> 
         initial_pressure: ip,
         rtol: Some(1e-10),
         atol: Some(1e-12),
+        wall,
         ..FullOptions::default()
     };
     run(p, InitialState::new(s).unwrap(), &opts, &fo).unwrap()
+}
+
+/// An ODE model from `s` to `t_end` at rtol 1e-12, which must reach it.
+fn ode_end(m: &dyn crate::model::Model, s: State, t_end: f64) -> [f64; 6] {
+    let opts = SolveOptions {
+        t_end,
+        rtol: 1e-12,
+        atol: 1e-14,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    let r = crate::solve::run(m, InitialState::new(s).unwrap(), &opts).unwrap();
+    assert_eq!(r.trajectory.stop.reason.name(), "end_time");
+    r.trajectory.stop.state.to_array()
 }
 
 /// kappa = 0: the rigid values (zeropara), (zerosig) and, with Delta' != 0,
@@ -265,39 +292,25 @@ fn incompressible_dynamics_agree_with_its_asymptotic_model_to_second_order() {
     };
     let t_end = 1.0;
     let full = |p: &Params| {
-        let opts = SolveOptions {
+        full_end_on(
+            WallLaw::Incompressible,
+            p,
+            s,
             t_end,
-            output: Output::EndsOnly,
-            ..SolveOptions::default()
-        };
-        let fo = FullOptions {
-            n_grid: 401,
-            half_width: 40.0,
-            initial_pressure: InitialPressure::QuasiStatic,
-            rtol: Some(1e-10),
-            atol: Some(1e-12),
-            wall: WallLaw::Incompressible,
-            ..FullOptions::default()
-        };
-        run(p, InitialState::new(s).unwrap(), &opts, &fo)
-            .unwrap()
-            .trajectory
-            .stop
-            .state
-            .to_array()
+            401,
+            InitialPressure::QuasiStatic,
+        )
+        .trajectory
+        .stop
+        .state
+        .to_array()
     };
     let asymptotic = |p: &Params| {
-        let opts = SolveOptions {
+        ode_end(
+            &Asymptotic::on(*p, &crate::geometry::CYLINDER_INCOMPRESSIBLE),
+            s,
             t_end,
-            rtol: 1e-12,
-            atol: 1e-14,
-            output: Output::EndsOnly,
-            ..SolveOptions::default()
-        };
-        let m = Asymptotic::on(*p, &crate::geometry::CYLINDER_INCOMPRESSIBLE);
-        let r = crate::solve::run(&m, InitialState::new(s).unwrap(), &opts).unwrap();
-        assert_eq!(r.trajectory.stop.reason.name(), "end_time");
-        r.trajectory.stop.state.to_array()
+        )
     };
     let p0 = Params::new(FRAC_PI_4, 1.0, 0.0, 0.1).unwrap();
     let (full0, rig) = (full(&p0), asymptotic(&p0));
@@ -354,38 +367,12 @@ fn kelvin_voigt_lag_agrees_with_its_asymptotic_model() {
     };
     let (t1, t2) = (0.5, 1.5);
     let full = |p: &Params, wall: WallLaw, t_end: f64| {
-        let opts = SolveOptions {
-            t_end,
-            output: Output::EndsOnly,
-            ..SolveOptions::default()
-        };
-        let fo = FullOptions {
-            n_grid: 201,
-            half_width: 40.0,
-            initial_pressure: InitialPressure::QuasiStatic,
-            rtol: Some(1e-10),
-            atol: Some(1e-12),
-            wall,
-            ..FullOptions::default()
-        };
-        run(p, InitialState::new(s).unwrap(), &opts, &fo)
-            .unwrap()
+        full_end_on(wall, p, s, t_end, 201, InitialPressure::QuasiStatic)
             .trajectory
             .stop
             .state
     };
-    let ode = |m: &dyn Model, from: State| {
-        let opts = SolveOptions {
-            t_end: t2 - t1,
-            rtol: 1e-12,
-            atol: 1e-14,
-            output: Output::EndsOnly,
-            ..SolveOptions::default()
-        };
-        let r = crate::solve::run(m, InitialState::new(from).unwrap(), &opts).unwrap();
-        assert_eq!(r.trajectory.stop.reason.name(), "end_time");
-        r.trajectory.stop.state.to_array()
-    };
+    let ode = |m: &dyn Model, from: State| ode_end(m, from, t2 - t1);
     let p0 = Params::new(FRAC_PI_4, 1.0, 0.0, 0.1).unwrap();
     let mut errs = [[0.0; 6]; 3];
     let mut changes = [[0.0; 6]; 3];

@@ -45,9 +45,10 @@ impl KelvinVoigtAsymptotic {
         self.tau
     }
 
-    /// The `kappa tau` part of the forcing, `[g_z, g_x, g_theta]`.
-    fn lag_forcing(&self, y: &[f64; 6]) -> [f64; 3] {
-        let a = self.inner.accelerations(y);
+    /// The `kappa tau` part of the forcing, `[g_z, g_x, g_theta]`, given the
+    /// Winkler model's forcing `f` at `y`.
+    fn lag_forcing(&self, y: &[f64; 6], f: [f64; 3]) -> [f64; 3] {
+        let a = self.inner.solve_mass(y[0], f);
         let j = self.inner.jacobian(y);
         let dy = [y[3], y[4], y[5], a[0], a[1], a[2]];
         let jerk: [f64; 3] =
@@ -189,7 +190,7 @@ impl Model for KelvinVoigtAsymptotic {
     }
     fn forcing(&self, y: &[f64; 6]) -> [f64; 3] {
         let f = self.inner.forcing(y);
-        let g = self.lag_forcing(y);
+        let g = self.lag_forcing(y, f);
         [f[0] + g[0], f[1] + g[1], f[2] + g[2]]
     }
     fn accelerations(&self, y: &[f64; 6]) -> [f64; 3] {
@@ -271,7 +272,7 @@ mod tests {
         let y = [d, 0.0, 0.0, 0.0, u, 0.0];
         assert!(w.accelerations(&y).iter().all(|a| a.abs() < 1e-10));
         let tau = 0.01;
-        let g = KelvinVoigtAsymptotic::new(p, tau).lag_forcing(&y);
+        let g = KelvinVoigtAsymptotic::new(p, tau).lag_forcing(&y, Asymptotic::new(p).forcing(&y));
         let (k, xi, eps) = (p.kappa(), p.xi(), p.epsilon());
         let (ww, vv, a) = (-u, u, tau * u);
         let pi = std::f64::consts::PI;
