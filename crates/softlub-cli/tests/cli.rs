@@ -563,3 +563,30 @@ fn asymptotic_model_on_an_incompressible_wall() {
     ]);
     assert!(err.contains("needs model = full or asymptotic"), "{err}");
 }
+
+/// A full-model run whose deflection forms a front (Fig. 2 on the thin
+/// incompressible layer, docs/wall-laws.md) reports it as a typed stop with
+/// its position, in the JSON and in the text, and never as a contact.
+#[test]
+fn a_deflection_front_is_a_typed_stop() {
+    let v = json(&[
+        "run",
+        "--preset",
+        "fig2",
+        "--model",
+        "full",
+        "--wall",
+        "incompressible",
+        "--kappa",
+        "0.013333333333333334",
+        "--t-end",
+        "0.3",
+        "--json",
+    ]);
+    let stop = &v["stop"];
+    assert_eq!(stop["reason"], "deflection_front", "{stop}");
+    let t = stop["t"].as_f64().unwrap();
+    assert!((0.13..0.18).contains(&t), "{t}");
+    let s = stop["position"].as_f64().unwrap();
+    assert!((-1.1..-0.95).contains(&s), "{s}");
+}

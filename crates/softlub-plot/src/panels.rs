@@ -57,6 +57,11 @@ pub fn stop_sentence(run: &Run) -> String {
             fmt(st.t),
             fmt(st.state.delta)
         ),
+        StopReason::DeflectionFront { position } => format!(
+            "deflection front (narrower than the grid) at T = {}, s = {}",
+            fmt(st.t),
+            fmt(position)
+        ),
     }
 }
 
@@ -76,6 +81,9 @@ pub fn end_mark(run: &Run) -> Option<EndMark> {
             format!("lubrication lost at $T$ = {}", number(st.t))
         }
         StopReason::BlowUp { .. } => format!("blow-up at $T$ = {}", number(st.t)),
+        StopReason::DeflectionFront { .. } => {
+            format!("deflection front at $T$ = {}", number(st.t))
+        }
     };
     Some(EndMark { label })
 }

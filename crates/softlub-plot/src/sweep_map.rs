@@ -18,6 +18,7 @@ pub fn color(o: Outcome) -> Rgb {
         Outcome::LiftOff => Rgb::PURPLE,
         Outcome::Contact => Rgb(120, 80, 40),
         Outcome::BlowUp => Rgb::ORANGE,
+        Outcome::DeflectionFront => Rgb(240, 228, 66),
         Outcome::Reversal => Rgb::SKY,
         Outcome::StillRunning => Rgb(180, 180, 180),
         Outcome::SolverFailure => Rgb::BLACK,

@@ -20,12 +20,14 @@ fn frozen_array<'py>(py: Python<'py>, v: Vec<f64>) -> PyResult<Py<PyArray1<f64>>
 /// Why and when a run stopped (data, never an error).
 ///
 /// ``reason`` is ``end_time``, ``singularity``, ``contact``,
-/// ``lubrication_lost`` or ``blow_up``; ``t`` the stop time ``T``. For a
+/// ``lubrication_lost``, ``blow_up`` or ``deflection_front``; ``t`` the
+/// stop time ``T``. For a
 /// singularity (a zero of det M, Eq. (crit)): ``block`` (``normal`` or
 /// ``tangential``), ``height`` (the singular gap ``Delta``), ``kind``
 /// (``crash`` or ``while_sliding``). ``floor`` (contact), ``threshold``
-/// (lubrication lost, ``1/epsilon``) and ``speed`` (blow-up) likewise; every
-/// field that does not apply is None.
+/// (lubrication lost, ``1/epsilon``), ``speed`` (blow-up) and ``position``
+/// (deflection front, ``s = X - X_G``) likewise; every field that does not
+/// apply is None.
 #[pyclass(module = "softlub", name = "Stop", frozen, get_all)]
 pub struct PyStop {
     reason: String,
@@ -36,6 +38,7 @@ pub struct PyStop {
     floor: Option<f64>,
     threshold: Option<f64>,
     speed: Option<f64>,
+    position: Option<f64>,
 }
 
 #[pymethods]
@@ -59,6 +62,7 @@ impl PyStop {
             ("floor", self.floor),
             ("threshold", self.threshold),
             ("speed", self.speed),
+            ("position", self.position),
         ] {
             if let Some(v) = v {
                 d.set_item(k, v)?;
@@ -87,6 +91,7 @@ impl PyStop {
             ("floor", self.floor),
             ("threshold", self.threshold),
             ("speed", self.speed),
+            ("position", self.position),
         ] {
             if let Some(v) = v {
                 parts.push(format!("{k}={v}"));
@@ -109,6 +114,7 @@ impl PyStop {
             floor: f("floor"),
             threshold: f("threshold"),
             speed: f("speed"),
+            position: f("position"),
         }
     }
 }

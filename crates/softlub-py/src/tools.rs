@@ -158,7 +158,7 @@ pub fn predict<'py>(
 /// ``theta_dot`` and the model's diagnostics as NumPy float64 arrays;
 /// ``.stop`` (why and when it stopped: ``end_time``, ``singularity`` at a
 /// zero of det M (Eq. (crit)), ``contact``, ``lubrication_lost``,
-/// ``blow_up``); ``.summary()`` (the ``softlub run --json`` document).
+/// ``blow_up``, ``deflection_front``); ``.summary()`` (the ``softlub run --json`` document).
 /// The GIL is released while it integrates.
 #[pyfunction]
 #[pyo3(signature = (preset=None, model=None, snapshots=None, **params))]

@@ -237,6 +237,9 @@
       case "blow_up":
         why = `blow-up: the velocities diverge (|speed| = ${fmt(s.speed)}) at T = ${T}, away from any singular height`;
         break;
+      case "deflection_front":
+        why = `deflection front: the wall deflection steepened below the grid spacing at s = ${fmt(s.position)}, T = ${T}, where the thin-layer law no longer holds`;
+        break;
       default:
         why = `stopped (${s.reason}) at T = ${T}`;
     }
@@ -549,6 +552,7 @@
     lift_off: "#1565c0",
     contact: "#4e342e",
     blow_up: "#6a1b9a",
+    deflection_front: "#f0e442",
     reversal: "#00838f",
     still_running: "#9e9e9e",
     solver_failure: "#f06292",

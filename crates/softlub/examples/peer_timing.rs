@@ -152,7 +152,7 @@ fn problem<M: Model>(
                         } => "singularity_tangential",
                         StopReason::Contact { .. } => "contact",
                         StopReason::LubricationLost { .. } => "lubrication_lost",
-                        StopReason::BlowUp { .. } => "blow_up",
+                        other => other.name(),
                     };
                     line["ok"] = true.into();
                     line["stop"] = stop.into();

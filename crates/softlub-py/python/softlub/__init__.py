@@ -83,7 +83,7 @@ def sweep(config, out=None, threads=None, progress=True, *, force=False, chunk_s
         ``results.csv`` of ``softlub sweep`` for the same definition, in the
         same order: the axis columns, then ``outcome`` (``singular_crash``,
         ``singular_while_sliding``, ``steady_sliding``, ``lift_off``,
-        ``contact``, ``blow_up``, ``reversal``, ``still_running``,
+        ``contact``, ``blow_up``, ``deflection_front``, ``reversal``, ``still_running``,
         ``solver_failure``), ``singular_block``, ``singular_height``,
         ``t_stop``, the final state, ``delta_extrema``, ``reversed``,
         ``reversal_t``, ``warnings``, ``steps``, ``rhs_evals``, ``error``.

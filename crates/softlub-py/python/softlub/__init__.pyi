@@ -22,7 +22,9 @@ FloatArray = npt.NDArray[np.float64]
 Model = Literal["asymptotic", "rigid", "order-reduced", "order_reduced", "full"]
 Method = Literal["auto", "dop853", "radau5"]
 InitialPressure = Literal["zero", "quasi-static"]
-StopReason = Literal["end_time", "singularity", "contact", "lubrication_lost", "blow_up"]
+StopReason = Literal[
+    "end_time", "singularity", "contact", "lubrication_lost", "blow_up", "deflection_front"
+]
 TomlSource = Union[str, "os.PathLike[str]"]
 
 def presets() -> List[str]:
@@ -129,7 +131,9 @@ class Stop:
     ``reason``: ``end_time``, ``singularity`` (a zero of det M, Eq. (crit)),
     ``contact`` (``Delta`` reached ``contact_floor``), ``lubrication_lost``
     (``Delta > 1/epsilon``), ``blow_up`` (velocities diverging away from any
-    singular height). Fields that do not apply are None.
+    singular height), ``deflection_front`` (full model: the wall deflection
+    steepened below the grid spacing at ``position``). Fields that do not
+    apply are None.
     """
 
     reason: StopReason

@@ -63,6 +63,7 @@ pub use steady::{
 };
 pub use steady_problem::{ForcesReport, SteadyProblem};
 pub use torque_free::{torque_free, torque_free_small_compliance, TorqueFree};
+pub use two_field::FRONT_RATIO;
 pub use wall::WallLaw;
 
 use crate::error::{check, Result};

@@ -593,6 +593,12 @@ pub fn run(
             }
             ti += 1;
         }
+        if film.fields() == 2 {
+            if let Some(position) = film.deflection_front(&z, &mut pbuf) {
+                stop_reason = StopReason::DeflectionFront { position };
+                break;
+            }
+        }
     }
 
     let state = State::from_array(&z[n..n + 6]);

@@ -27,6 +27,15 @@ use super::law_lu::LawLu;
 use super::thin_film::{Film, Jac, K};
 use super::wall::{LocalLaw, RowInput};
 
+/// Node-to-node oscillation of the deflection, as a fraction of the local
+/// face gap, at which a full-model run on a two-field wall law stops with
+/// [`crate::solve::StopReason::DeflectionFront`]. Smooth deflections stay
+/// far below it (0 in the Kelvin–Voigt and poroelastic runs of
+/// docs/wall-laws.md, at most 0.05 before the front on the incompressible
+/// layer at N = 101); an unresolved front crosses it within a few hundredths
+/// of the front's formation time at every grid size.
+pub const FRONT_RATIO: f64 = 0.1;
+
 /// Second derivative in `s` of the rigid pressure (tiltpres).
 pub(crate) fn rigid_pressure_ss(
     s: f64,
@@ -118,6 +127,37 @@ impl Film {
                 None => self.kappa * self.layer_deflection(i, pp, &p_ext),
             };
         }
+    }
+
+    /// Where the nodal deflection has a front the grid does not resolve:
+    /// the node `s_i` with the largest node-to-node oscillation
+    /// `e_i = d_i - (d_(i-1) + d_(i+1)) / 2` relative to the smaller
+    /// adjacent face gap, if that ratio exceeds [`FRONT_RATIO`] and `e`
+    /// alternates in sign at `i - 1`, `i`, `i + 1` (a smooth deflection has
+    /// `e = O(1 / N^2)` without alternation). The face gaps, which the
+    /// fluxes and forces use, do not see such a mode; the nodal gaps do.
+    pub(crate) fn deflection_front(&self, z: &[f64], pbuf: &mut Vec<f64>) -> Option<f64> {
+        let n = self.n();
+        let nn = self.grid.len();
+        let y = &z[n..n + 6];
+        self.fields2(&z[..n], y, pbuf);
+        let d = &pbuf[nn..];
+        let e = |i: usize| d[i] - 0.5 * (d[i - 1] + d[i + 1]);
+        let mut worst: Option<(f64, f64)> = None;
+        for i in 2..nn - 2 {
+            let (em, ei, ep) = (e(i - 1), e(i), e(i + 1));
+            if !(ei * em < 0.0 && ei * ep < 0.0) {
+                continue;
+            }
+            let hf = self
+                .face_gap2(i - 1, d, y[0])
+                .min(self.face_gap2(i, d, y[0]));
+            let ratio = ei.abs() / hf;
+            if ratio > FRONT_RATIO && worst.is_none_or(|(r, _)| ratio > r) {
+                worst = Some((ratio, self.grid.s[i]));
+            }
+        }
+        worst.map(|(_, s)| s)
     }
 
     /// Face gap `H_f` from nodal deflections.

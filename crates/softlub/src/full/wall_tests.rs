@@ -10,7 +10,7 @@ use super::torque_free::{torque_free, torque_free_small_compliance};
 use super::wall::WallLaw;
 use super::*;
 use crate::params::{InitialState, Params, State};
-use crate::solve::{Output, SolveOptions};
+use crate::solve::{Output, SolveOptions, StopReason};
 
 fn grid(n: usize, l: f64) -> GridOptions {
     GridOptions {
@@ -132,10 +132,13 @@ fn max_state_diff(a: &FullRun, b: &FullRun) -> f64 {
 
 /// The fluid volume in the domain changes only by the boundary fluxes, for
 /// every law (to solver round-off: the scheme is conservative by construction).
+/// To T = 1: on the incompressible layer at this compliance the deflection
+/// steepens, and N = 101 stops resolving it at T = 1.4 (a `deflection_front`
+/// stop; N = 801 resolves it to T = 2).
 #[test]
 fn fluid_volume_is_conserved_for_every_law() {
     for wall in LAWS.iter().copied().chain([WallLaw::Winkler]) {
-        let r = run_law(wall, 0.2, 2.0, 101);
+        let r = run_law(wall, 0.2, 1.0, 101);
         assert_eq!(r.trajectory.stop.reason.name(), "end_time", "{wall:?}");
         assert!(
             r.mass_defect < 1e-10,
@@ -432,4 +435,67 @@ fn layer_small_compliance_lift() {
         (ratio - 5.0 / 3.0).abs() < 0.15,
         "{e1} {e2} {e3}: ratio {ratio}"
     );
+}
+
+/// Fig. 2 on the thin incompressible layer (`kappa_inc = 2 kappa / 15`)
+/// and on a finite layer with the same incompressible compliance, default
+/// options, to T = 0.3.
+fn fig2_front_run(wall: WallLaw, kappa: f64, n: usize) -> FullRun {
+    let p = Params::new(std::f64::consts::FRAC_PI_4, 0.1, kappa, 0.1).unwrap();
+    let s = State {
+        delta: 1.0,
+        x_g: 0.0,
+        theta: 0.0,
+        delta_dot: 0.0,
+        x_g_dot: 10.0,
+        theta_dot: 0.0,
+    };
+    let opts = SolveOptions {
+        t_end: 0.3,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    let fo = FullOptions {
+        n_grid: n,
+        wall,
+        ..FullOptions::default()
+    };
+    run(&p, InitialState::new(s).unwrap(), &opts, &fo).unwrap()
+}
+
+/// The thin incompressible layer's deflection forms a front in finite time
+/// (docs/wall-laws.md, "The incompressible layer in sliding runs"): the run
+/// stops with `DeflectionFront` on the diverging side of the contact, at a
+/// time that converges with the grid (measured 0.152, 0.146, 0.158, 0.164
+/// at N = 201, 401, 801, 1601; the gradient of the deflection is
+/// grid-converged to T = 0.12 and grows like N after T = 0.14), not as a
+/// spurious contact. A bonded layer of thickness 0.1 and Poisson ratio
+/// 0.4999 with the same incompressible compliance
+/// (`kappa = kappa_inc / R`, `R = 2 (1 - nu) T^2 / (3 (1 - 2 nu))`) is
+/// regularised on the scale of its thickness and runs to the end.
+#[test]
+fn incompressible_deflection_front_is_a_typed_stop_and_the_finite_layer_resolves_it() {
+    let kappa_inc = 2.0 * 0.1 / 15.0;
+    let mut stops = Vec::new();
+    for n in [201, 401] {
+        let r = fig2_front_run(WallLaw::Incompressible, kappa_inc, n);
+        let st = r.trajectory.stop;
+        let StopReason::DeflectionFront { position } = st.reason else {
+            panic!("N = {n}: {:?}", st.reason);
+        };
+        assert!((0.13..0.18).contains(&st.t), "N = {n}: T = {}", st.t);
+        assert!((-1.1..-0.95).contains(&position), "N = {n}: s = {position}");
+        assert!(st.state.to_array().iter().all(|v| v.is_finite()));
+        stops.push(st.t);
+    }
+    assert!((stops[0] - stops[1]).abs() < 0.015, "{stops:?}");
+
+    let (t, nu) = (0.1_f64, 0.4999_f64);
+    let ratio = 2.0 * (1.0 - nu) * t * t / (3.0 * (1.0 - 2.0 * nu));
+    let layer = WallLaw::Layer {
+        thickness: t,
+        poisson: nu,
+    };
+    let r = fig2_front_run(layer, kappa_inc / ratio, 201);
+    assert_eq!(r.trajectory.stop.reason, StopReason::EndTime);
 }

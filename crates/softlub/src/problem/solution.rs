@@ -452,7 +452,7 @@ pub struct OptionsSummary {
 /// The stop in a summary: `reason` and `t`, plus the fields of that reason.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StopSummary {
-    /// `end_time`, `singularity`, `contact`, `lubrication_lost` or `blow_up`.
+    /// [`StopReason::name`].
     pub reason: &'static str,
     /// Time of the stop.
     pub t: Option<f64>,
@@ -474,6 +474,9 @@ pub struct StopSummary {
     /// Blow-up: the largest speed at the stop.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub speed: Option<f64>,
+    /// Deflection front: where, in `s = X - X_G`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position: Option<f64>,
 }
 
 impl From<&Stop> for StopSummary {
@@ -487,6 +490,7 @@ impl From<&Stop> for StopSummary {
             floor: None,
             threshold: None,
             speed: None,
+            position: None,
         };
         match s.reason {
             StopReason::EndTime => {}
@@ -502,6 +506,7 @@ impl From<&Stop> for StopSummary {
             StopReason::Contact { floor } => out.floor = finite(floor),
             StopReason::LubricationLost { threshold } => out.threshold = finite(threshold),
             StopReason::BlowUp { speed } => out.speed = finite(speed),
+            StopReason::DeflectionFront { position } => out.position = finite(position),
         }
         out
     }

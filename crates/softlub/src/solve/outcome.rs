@@ -140,10 +140,25 @@ pub enum StopReason {
         /// Largest `|velocity|` component at the stop.
         speed: f64,
     },
+    /// The wall deflection steepened into a front the grid does not
+    /// resolve (full model, two-field wall laws): a node-to-node
+    /// oscillation of the deflection larger than
+    /// [`crate::full::FRONT_RATIO`] of the local gap. A finer grid resolves
+    /// a front that is still smooth; the thin incompressible layer's law
+    /// `d = -kappa P_XX` has no smoothing at short lengths, and its
+    /// deflection can form a true discontinuity in finite time (a gradient
+    /// catastrophe, docs/wall-laws.md), where the layer's thickness is no
+    /// longer small against the length on which the deflection varies and
+    /// the law stops holding.
+    DeflectionFront {
+        /// Where, in the moving coordinate `s = X - X_G`.
+        position: f64,
+    },
 }
 
 impl StopReason {
-    /// `end_time`, `singularity`, `contact`, `lubrication_lost` or `blow_up`.
+    /// `end_time`, `singularity`, `contact`, `lubrication_lost`, `blow_up`
+    /// or `deflection_front`.
     pub fn name(&self) -> &'static str {
         match self {
             StopReason::EndTime => "end_time",
@@ -151,6 +166,7 @@ impl StopReason {
             StopReason::Contact { .. } => "contact",
             StopReason::LubricationLost { .. } => "lubrication_lost",
             StopReason::BlowUp { .. } => "blow_up",
+            StopReason::DeflectionFront { .. } => "deflection_front",
         }
     }
 
@@ -182,6 +198,12 @@ impl StopReason {
             }
             StopReason::BlowUp { speed } => format!(
                 "blow-up: the velocities diverge in finite time (|speed| = {speed:.3e}) away from any singular height"
+            ),
+            StopReason::DeflectionFront { position } => format!(
+                "deflection front: the wall deflection steepened below the grid spacing at s = {} \
+                 (a finer grid resolves a smooth front; a discontinuity of the thin-layer law \
+                 persists at every grid, docs/wall-laws.md)",
+                Fixed(position, 4)
             ),
         }
     }

@@ -34,6 +34,10 @@ pub enum Outcome {
     /// floor (a run-away of the model's own nonlinear terms, e.g. the
     /// order-reduced model's `-21 Delta'^2` term): [`StopReason::BlowUp`].
     BlowUp,
+    /// The wall deflection steepened into a front the grid does not
+    /// resolve (full model on the incompressible layer):
+    /// [`StopReason::DeflectionFront`].
+    DeflectionFront,
     /// `X_G'` changed sign and the run reached the end time without another class.
     Reversal,
     /// Reached the end time, not at the terminal state.
@@ -45,13 +49,14 @@ pub enum Outcome {
 
 impl Outcome {
     /// Every class, in legend order.
-    pub const ALL: [Outcome; 9] = [
+    pub const ALL: [Outcome; 10] = [
         Outcome::SingularCrash,
         Outcome::SingularWhileSliding,
         Outcome::SteadySliding,
         Outcome::LiftOff,
         Outcome::Contact,
         Outcome::BlowUp,
+        Outcome::DeflectionFront,
         Outcome::Reversal,
         Outcome::StillRunning,
         Outcome::SolverFailure,
@@ -66,6 +71,7 @@ impl Outcome {
             Outcome::LiftOff => "lift_off",
             Outcome::Contact => "contact",
             Outcome::BlowUp => "blow_up",
+            Outcome::DeflectionFront => "deflection_front",
             Outcome::Reversal => "reversal",
             Outcome::StillRunning => "still_running",
             Outcome::SolverFailure => "solver_failure",
@@ -175,6 +181,7 @@ pub fn classify(
         StopReason::Contact { .. } => Outcome::Contact,
         StopReason::LubricationLost { .. } => Outcome::LiftOff,
         StopReason::BlowUp { .. } => Outcome::BlowUp,
+        StopReason::DeflectionFront { .. } => Outcome::DeflectionFront,
         StopReason::EndTime => {
             if is_steady(&stop.state, p, model, wall, o) {
                 Outcome::SteadySliding

@@ -12,7 +12,7 @@
 //!
 //! Each run is classified by [`classify`] into an [`Outcome`]
 //! (`singular_crash`, `singular_while_sliding`, `steady_sliding`, `lift_off`,
-//! `contact`, `blow_up`, `reversal`, `still_running`, `solver_failure`) and summarised
+//! `contact`, `blow_up`, `deflection_front`, `reversal`, `still_running`, `solver_failure`) and summarised
 //! as a [`Record`] (one CSV row). [`threshold`] bisects the critical initial
 //! speed of the sedimentation–sliding transition and compares it with
 //! Eq. (tresh).
