@@ -59,10 +59,11 @@ from problem import PRESETS  # noqa: E402
 
 CONTACT_GAP = 1e-3  # FullOptions::contact_gap
 REF_RTOL, REF_ATOL = 1e-10, 1e-12  # softlub's reference run on the same grid
-# SciPy tolerances tried (atol = rtol x ATOL_FACTOR, every component); the
-# table reports the loosest whose error is at most softlub's at its defaults.
-SCIPY_RTOLS = [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7]
-ATOL_FACTOR = 1e-2
+# SciPy tolerances tried (atol = rtol x factor, every component): per atol
+# factor the loosest rtol whose error is at most softlub's at its defaults is
+# timed, and the faster of the two is reported.
+SCIPY_RTOLS = [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8]
+ATOL_FACTORS = [1e-2, 1.0]
 AGREE_RTOL = 1e-8  # SciPy tolerance of the same-problem check against the reference
 SPEEDUP_TARGET = 100.0
 
@@ -112,11 +113,26 @@ def tail_moments_scalar(l, delta):
 
 
 def tail_moments(l, delta):
-    """tail_moments_scalar for an array of Delta (one per column)."""
+    """tail_moments_scalar for an array of Delta (one per column): the same
+    series, summed for all columns at once while every |Delta| < L^2/4."""
     if delta.shape[0] == 1:
         return (np.array(v) for v in tail_moments_scalar(l, float(delta[0])))
-    t = np.array([tail_moments_scalar(l, float(dl)) for dl in delta])
-    return t[:, 0], t[:, 1], t[:, 2]
+    x = -delta / (l * l)
+    if np.max(np.abs(x)) >= 0.25:
+        t = np.array([tail_moments_scalar(l, float(dl)) for dl in delta])
+        return t[:, 0], t[:, 1], t[:, 2]
+    i0 = np.zeros_like(x)
+    i2 = np.zeros_like(x)
+    is2 = np.zeros_like(x)
+    xp = np.ones_like(x)
+    for k in range(60):
+        i0 += xp / (2 * k + 1)
+        is2 += (k + 1) * xp / (2 * k + 1)
+        i2 += (k + 1) * xp / (2 * k + 3)
+        xp *= x
+        if np.max(np.abs(xp)) < 1e-18:
+            break
+    return i0 / l, i2 / (l * l * l), is2 / l
 
 
 class FullMol:
@@ -330,32 +346,43 @@ def main():
                                 times=sample_times[p]))
     soft_err = {p: traj_err(soft[p]["samples"], p) for p in names}
     scan = {p: [] for p in names}
-    chosen = {}
+    cands = {p: [] for p in names}
     for p in names:
-        for rtol in SCIPY_RTOLS:
-            r = run_scipy(probs[p], rtol, rtol * ATOL_FACTOR, t_eval=sample_times[p])
-            r["err"] = traj_err(r["samples"], p) if r["ok"] else float("inf")
-            scan[p].append(r)
-            print("  %s SciPy BDF rtol %g: error %.1e (softlub %.1e), %.2f s CPU" % (
-                p, rtol, r["err"], soft_err[p], r["cpu_s"]), file=sys.stderr, flush=True)
-            if r["err"] <= soft_err[p]:
-                chosen[p] = r
-                break
+        for fac in ATOL_FACTORS:
+            for rtol in SCIPY_RTOLS:
+                r = run_scipy(probs[p], rtol, rtol * fac, t_eval=sample_times[p])
+                r["err"] = traj_err(r["samples"], p) if r["ok"] else float("inf")
+                scan[p].append(r)
+                print("  %s SciPy BDF rtol %g atol %g: error %.1e (softlub %.1e), %.2f s CPU"
+                      % (p, rtol, r["atol"], r["err"], soft_err[p], r["cpu_s"]),
+                      file=sys.stderr, flush=True)
+                if r["err"] <= soft_err[p]:
+                    cands[p].append(r)
+                    break
 
     # 4. timing, interleaved rounds: softlub (median of 5 runs per round) and
-    #    SciPy at the chosen tolerance (one run per round); medians over rounds
+    #    each SciPy candidate (one run per round); medians over rounds
     t_soft = {p: [] for p in names}
-    t_sci = {p: [] for p in names}
+    t_sci = {(p, i): [] for p in names for i in range(len(cands[p]))}
     sci_run = {}
     for _ in range(a.rounds):
         rs = run_softlub(a.softlub, names, a.n_grid, a.half_width, "default", reps=5)
         for p in names:
             t_soft[p].append(rs[p]["cpu_median_s"])
-            if p in chosen:
-                c = chosen[p]
-                sci_run[p] = run_scipy(probs[p], c["rtol"], c["atol"])
-                t_sci[p].append(sci_run[p]["cpu_s"])
+            for i, c in enumerate(cands[p]):
+                sci_run[p, i] = run_scipy(probs[p], c["rtol"], c["atol"])
+                t_sci[p, i].append(sci_run[p, i]["cpu_s"])
     soft_stats = rs
+    chosen = {}
+    for p in names:
+        if cands[p]:
+            i = min(range(len(cands[p])), key=lambda i: statistics.median(t_sci[p, i]))
+            chosen[p] = dict(cands[p][i], time=statistics.median(t_sci[p, i]),
+                             times=t_sci[p, i],
+                             **{q: sci_run[p, i][q]
+                                for q in ("steps", "calls", "columns", "njev", "nlu")})
+            chosen[p]["others"] = [(cands[p][j], statistics.median(t_sci[p, j]))
+                                   for j in range(len(cands[p])) if j != i]
 
     say("## Full thin-film model: softlub against a SciPy method-of-lines peer")
     say()
@@ -379,13 +406,12 @@ def main():
         s = soft_stats[p]
         ts = statistics.median(t_soft[p])
         if p in chosen:
-            c = dict(chosen[p], **{q: sci_run[p][q]
-                                   for q in ("steps", "calls", "columns", "njev", "nlu")})
-            tc = statistics.median(t_sci[p])
+            c = chosen[p]
+            tc = c["time"]
             say("| %s | %d | rtol 1e-4 (field atol rtol max\\|P\\|) | %.1e | %d / %d / %d | "
-                "%g | %.1e | %d / %d (%d) / %d / %d | %s | %s | **%.0fx** |" % (
+                "%s | %.1e | %d / %d (%d) / %d / %d | %s | %s | **%.0fx** |" % (
                     p, a.n_grid, soft_err[p], s["steps"], s["rhs_evals"], s["jac_evals"],
-                    c["rtol"], c["err"], c["steps"], c["calls"], c["columns"], c["njev"],
+                    "%g (atol %g)" % (c["rtol"], c["atol"]), c["err"], c["steps"], c["calls"], c["columns"], c["njev"],
                     c["nlu"], fmt_ms(tc), fmt_ms(ts), tc / ts))
         else:
             say("| %s | %d | defaults | %.1e | %d / %d / %d | none of %s reached it | "
@@ -396,22 +422,27 @@ def main():
     say("Error: largest |y - y_ref| / max(|y_ref|, 1) over Delta, Delta', X_G', Theta' at "
         "T = 0.1, 0.25, 0.5, 0.75, 1 t_end (each tool's interpolation between its steps) against softlub at rtol %g on the same grid (the time-integration error; "
         "both discretise in space identically).  Tolerance scan of SciPy BDF "
-        "(atol = rtol x %g), stopping at the first rtol at least as accurate as softlub:"
-        % (REF_RTOL, ATOL_FACTOR))
+        "(atol = rtol x %s), per atol factor stopping at the first rtol at least as "
+        "accurate as softlub; each such run was timed in the rounds and the faster one "
+        "is in the table above (the other: %s):"
+        % (REF_RTOL, " or ".join("%g" % f for f in ATOL_FACTORS),
+           "; ".join("%s rtol %g atol %g %s" % (p, o["rtol"], o["atol"], fmt_ms(t))
+                     for p in names if p in chosen for o, t in chosen[p]["others"]) or "none"))
     say()
-    say("| case | rtol | error | RHS calls (columns) | Jac | LU | CPU |")
-    say("|---|---|---|---|---|---|---|")
+    say("| case | rtol | atol | error | RHS calls (columns) | Jac | LU | CPU |")
+    say("|---|---|---|---|---|---|---|---|")
     for p in names:
         for r in scan[p]:
-            say("| %s | %g | %.1e | %d (%d) | %d | %d | %s |" % (
-                p, r["rtol"], r["err"], r["calls"], r["columns"], r["njev"],
+            say("| %s | %g | %g | %.1e | %d (%d) | %d | %d | %s |" % (
+                p, r["rtol"], r["atol"], r["err"], r["calls"], r["columns"], r["njev"],
                 r["nlu"], fmt_ms(r["cpu_s"])))
     say()
     say("CPU times: softlub's per round the median of 5 runs (this thread's CPU time), "
         "SciPy's one run per round (process CPU time, one BLAS thread); medians over "
         "rounds. Per round softlub %s; SciPy %s." % (
             "; ".join("%s %s" % (p, ", ".join(fmt_ms(v) for v in t_soft[p])) for p in names),
-            "; ".join("%s %s" % (p, ", ".join(fmt_ms(v) for v in t_sci[p])) for p in names)))
+            "; ".join("%s %s" % (p, ", ".join(fmt_ms(v) for v in chosen[p]["times"]))
+                      for p in names if p in chosen)))
     if a.out:
         with open(a.out, "w") as f:
             f.write("\n".join(lines) + "\n")
