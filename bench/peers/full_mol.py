@@ -167,10 +167,12 @@ class FullMol:
         self.y0[self.n:self.n + 6] = [1.0, 0.0, 0.0, 0.0, xd, td]
         self.calls = 0  # calls of rhs
         self.columns = 0  # state vectors evaluated (a vectorised call counts its columns)
+        self.rhs_cpu = 0.0  # CPU seconds spent in rhs
 
     def rhs(self, t, z):
         """F / M for z of shape (m,) or (m, k) (solve_ivp vectorized=True:
         the finite-difference Jacobian is one call on all column groups)."""
+        t0 = time.process_time()
         self.calls += 1
         one = z.ndim == 1
         z = z.reshape(self.m, -1)
@@ -204,6 +206,7 @@ class FullMol:
         out[n + 4] = self.c_x * (d_s - self.s2e * isp) + self.g_x
         out[n + 5] = self.c_t * d_s
         out[n + 6] = g[0] - g[-1]
+        self.rhs_cpu += time.process_time() - t0
         return out[:, 0] if one else out
 
     def sparsity(self):
@@ -253,6 +256,7 @@ class FullMol:
 def run_scipy(prob, rtol, atol, vectorized=True, t_eval=None):
     """One BDF trajectory; CPU time of this process (time.process_time)."""
     prob.calls = prob.columns = 0
+    prob.rhs_cpu = 0.0
     jac_sparsity = prob.sparsity()
     t0 = time.process_time()
     with warnings.catch_warnings():
@@ -267,7 +271,8 @@ def run_scipy(prob, rtol, atol, vectorized=True, t_eval=None):
            "t": float(sol.t[-1]), "y": [float(v) for v in sol.y[n:n + 6, -1]],
            "steps": int(len(sol.t) - 1) if t_eval is None else None,
            "nfev": int(sol.nfev), "njev": int(sol.njev), "nlu": int(sol.nlu),
-           "calls": prob.calls, "columns": prob.columns, "cpu_s": cpu}
+           "calls": prob.calls, "columns": prob.columns, "cpu_s": cpu,
+           "rhs_share": prob.rhs_cpu / cpu}
     if t_eval is not None:
         out["samples"] = [{"t": float(t), "y": [float(v) for v in sol.y[n:n + 6, i]]}
                           for i, t in enumerate(sol.t)]
@@ -380,7 +385,8 @@ def main():
             chosen[p] = dict(cands[p][i], time=statistics.median(t_sci[p, i]),
                              times=t_sci[p, i],
                              **{q: sci_run[p, i][q]
-                                for q in ("steps", "calls", "columns", "njev", "nlu")})
+                                for q in ("steps", "calls", "columns", "njev", "nlu",
+                                          "rhs_share")})
             chosen[p]["others"] = [(cands[p][j], statistics.median(t_sci[p, j]))
                                    for j in range(len(cands[p])) if j != i]
 
@@ -399,7 +405,7 @@ def main():
                         ", ".join("%s %.1e" % (p, agree[p][0]) for p in names)))
     say()
     say("| case | N | softlub (Rodas4, defaults) | error | steps / RHS / Jac | "
-        "SciPy BDF rtol | error | steps / RHS calls (columns) / Jac / LU | SciPy CPU | "
+        "SciPy BDF rtol | error | steps / RHS calls (columns) / Jac / LU | SciPy CPU (RHS share) | "
         "softlub CPU | ratio |")
     say("|---|---|---|---|---|---|---|---|---|---|---|")
     for p in names:
@@ -409,10 +415,10 @@ def main():
             c = chosen[p]
             tc = c["time"]
             say("| %s | %d | rtol 1e-4 (field atol rtol max\\|P\\|) | %.1e | %d / %d / %d | "
-                "%s | %.1e | %d / %d (%d) / %d / %d | %s | %s | **%.0fx** |" % (
+                "%s | %.1e | %d / %d (%d) / %d / %d | %s (%.0f %%) | %s | **%.0fx** |" % (
                     p, a.n_grid, soft_err[p], s["steps"], s["rhs_evals"], s["jac_evals"],
                     "%g (atol %g)" % (c["rtol"], c["atol"]), c["err"], c["steps"], c["calls"], c["columns"], c["njev"],
-                    c["nlu"], fmt_ms(tc), fmt_ms(ts), tc / ts))
+                    c["nlu"], fmt_ms(tc), 100 * c["rhs_share"], fmt_ms(ts), tc / ts))
         else:
             say("| %s | %d | defaults | %.1e | %d / %d / %d | none of %s reached it | "
                 "- | - | - | %s | - |" % (p, a.n_grid, soft_err[p], s["steps"],
