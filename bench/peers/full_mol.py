@@ -294,8 +294,9 @@ def run_softlub(exe, problems, n_grid, half_width, rtol="default", reps=1, times
 
 
 def error(y, ref):
-    """Largest error |y - y_ref| / max(|y_ref|, 1) over Delta, Delta', X_G',
-    Theta' at t_end (the positions X_G, Theta grow without bound and are left out)."""
+    """Largest error |y - y_ref| / max(|y_ref|, 1) of a rigid-body state over
+    Delta, Delta', X_G', Theta' (the positions X_G, Theta grow without bound
+    and are left out)."""
     return max(abs(y[i] - ref[i]) / max(abs(ref[i]), 1.0) for i in (0, 3, 4, 5))
 
 
