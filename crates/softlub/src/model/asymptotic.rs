@@ -469,4 +469,60 @@ mod tests {
             .iter()
             .any(|e| e.key == "u_inf" && e.what.ends_with("(on this wall)")));
     }
+
+    /// A run's `large_deflection` warning on the incompressible layer uses
+    /// that wall's deflection ratio `kappa max|P0_XX| / Delta` (the samples'
+    /// diagnostics), not the Winkler wall's `kappa max|P0| / Delta`, which
+    /// is still below 0.1 there.
+    #[test]
+    fn run_warnings_use_the_wall_diagnostics() {
+        use crate::params::{InitialState, State};
+        use crate::solve::{run, Diagnostics, Output, SolveOptions, DEFLECTION_WARN};
+        let p = Params::new(std::f64::consts::FRAC_PI_4, 1.0, 2.0 * 0.1 / 15.0, 0.1).unwrap();
+        let m = Asymptotic::on(p, &geometry::CYLINDER_INCOMPRESSIBLE);
+        let s0 = State {
+            delta: 1.0,
+            x_g: 0.0,
+            theta: 0.0,
+            delta_dot: 0.0,
+            x_g_dot: 0.0,
+            theta_dot: 0.0,
+        };
+        let opts = SolveOptions {
+            t_end: 1.2,
+            output: Output::Uniform(1201),
+            ..SolveOptions::default()
+        };
+        let r = run(&m, InitialState::new(s0).unwrap(), &opts).unwrap();
+        let ratio = |d: &Diagnostics| match *d {
+            Diagnostics::Asymptotic {
+                deflection_ratio, ..
+            } => deflection_ratio,
+            _ => unreachable!(),
+        };
+        let first = r
+            .trajectory
+            .samples
+            .iter()
+            .find(|x| ratio(&x.diag) > DEFLECTION_WARN)
+            .expect("the ratio crosses 0.1")
+            .t;
+        let w = r
+            .trajectory
+            .warnings
+            .iter()
+            .find(|w| w.code == "large_deflection")
+            .expect("large_deflection warning");
+        // the recorder looks at accepted steps: the first one past the crossing
+        assert!(w.t >= first && w.t - first < 0.05, "{} vs {first}", w.t);
+        let at = r
+            .trajectory
+            .samples
+            .iter()
+            .find(|x| x.t >= w.t)
+            .unwrap()
+            .state;
+        let winkler = ratio(&crate::pressure::diagnostics(&p, &at));
+        assert!(winkler < DEFLECTION_WARN, "{winkler}");
+    }
 }

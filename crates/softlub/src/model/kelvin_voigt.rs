@@ -202,6 +202,10 @@ impl Model for KelvinVoigtAsymptotic {
     fn diagnostics(&self, state: &crate::State) -> crate::solve::Diagnostics {
         self.inner.diagnostics(state)
     }
+    fn lag_number(&self, y: &[f64; 6]) -> Option<f64> {
+        let d = y[0].max(f64::MIN_POSITIVE);
+        Some(self.tau * (y[4].abs() / d.sqrt()).max(y[3].abs() / d))
+    }
 }
 
 #[cfg(test)]
@@ -316,5 +320,57 @@ mod tests {
                 .map(|t| t.2),
             Some(0.0)
         );
+    }
+
+    /// The run warns `large_lag` when `tau max(|X_G'| / sqrt(Delta),
+    /// |Delta'| / Delta)` first exceeds `LAG_WARN`, at the time and value it
+    /// has there (recomputed from the trajectory), and not at all for a lag
+    /// that stays small.
+    #[test]
+    fn a_large_lag_is_a_run_warning() {
+        use crate::params::{InitialState, State};
+        use crate::solve::{run, Output, SolveOptions, LAG_WARN};
+        let p = Params::new(std::f64::consts::FRAC_PI_4, 1.0, 0.1, 0.1).unwrap();
+        let s0 = State {
+            delta: 1.0,
+            x_g: 0.0,
+            theta: 0.0,
+            delta_dot: 0.0,
+            x_g_dot: 2.5,
+            theta_dot: 0.0,
+        };
+        let go = |tau: f64| {
+            let m = KelvinVoigtAsymptotic::new(p, tau);
+            let opts = SolveOptions {
+                t_end: 1.0,
+                output: Output::Uniform(201),
+                ..SolveOptions::default()
+            };
+            let r = run(&m, InitialState::new(s0).unwrap(), &opts).unwrap();
+            let lag: Vec<(f64, f64)> = r
+                .trajectory
+                .samples
+                .iter()
+                .map(|x| (x.t, m.lag_number(&x.state.to_array()).unwrap()))
+                .collect();
+            let w = r
+                .trajectory
+                .warnings
+                .iter()
+                .find(|w| w.code == "large_lag")
+                .cloned();
+            (lag, w)
+        };
+        // tau = 0.01: lag 0.025 at the start, far below LAG_WARN.
+        let (lag, w) = go(0.01);
+        assert!(lag.iter().all(|&(_, l)| l < LAG_WARN), "{lag:?}");
+        assert!(w.is_none(), "{w:?}");
+        // tau = 0.1: 0.25 at T = 0 already.
+        let (lag, w) = go(0.1);
+        let w = w.expect("large_lag warning");
+        assert_eq!(w.t, 0.0);
+        assert!((lag[0].1 - 0.25).abs() < 1e-12, "{:?}", lag[0]);
+        let worst = lag.iter().map(|&(_, l)| l).fold(0.0, f64::max);
+        assert!(w.worst >= worst - 1e-12, "{} vs {worst}", w.worst);
     }
 }

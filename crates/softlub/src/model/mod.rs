@@ -60,6 +60,16 @@ pub trait Model: Send + Sync {
         let _ = state;
         Diagnostics::None
     }
+    /// The lag number of a viscoelastic wall at `y`, `tau max(|X_G'| /
+    /// sqrt(Delta), |Delta'| / Delta)`: the relaxation time against the
+    /// times the cylinder takes to cross the contact zone and to change the
+    /// gap. A model expanded in small lag is valid only where it is small
+    /// (run warning `large_lag` above [`crate::solve::LAG_WARN`]);
+    /// `None` for models without a lag (default).
+    fn lag_number(&self, y: &[f64; 6]) -> Option<f64> {
+        let _ = y;
+        None
+    }
     /// Whether [`Model::jacobian`] is in closed form. When it is not, the
     /// stiff integrator differences the right-hand side itself, with the
     /// domain checks of the run driver (default `false`).

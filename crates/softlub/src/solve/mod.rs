@@ -23,7 +23,7 @@ pub mod radau5;
 mod run;
 pub mod stepper;
 
-pub use run::{run, Run, Shape, DEFLECTION_WARN};
+pub use run::{run, Run, Shape, DEFLECTION_WARN, LAG_WARN};
 
 #[cfg(test)]
 mod test_models;

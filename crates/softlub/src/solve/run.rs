@@ -10,11 +10,14 @@ use super::outcome::{
 use crate::error::{Error, Result};
 use crate::model::{Model, SingularHeight};
 use crate::params::{InitialState, State};
-use crate::pressure::diagnostics;
 use serde::Serialize;
 
 /// Deflection-to-gap ratio above which the asymptotic expansion is doubtful.
 pub const DEFLECTION_WARN: f64 = 0.1;
+
+/// Lag number ([`Model::lag_number`]) above which the small-lag expansion
+/// of a viscoelastic wall is doubtful.
+pub const LAG_WARN: f64 = 0.2;
 
 /// A step-size collapse within this relative distance of a singular height is
 /// reported as reaching it (the velocities blow up on the way in).
@@ -220,7 +223,7 @@ pub fn run<M: Model + ?Sized>(
             e => e,
         },
     )?;
-    rec.observe(0.0, &y0);
+    rec.observe(model, 0.0, &y0);
     let contact_tol = (floor * opts.singular_rtol).max(1e-12);
 
     let approach_fraction = (2.0 * opts.rtol.powf(0.125)).clamp(0.05, 0.3);
@@ -308,7 +311,7 @@ pub fn run<M: Model + ?Sized>(
                 rec.shape.reversal_t = Some(tr);
             }
         }
-        rec.observe(t, &y);
+        rec.observe(model, t, &y);
 
         // Arrival at a barrier: predicted remaining time below arrival_tol,
         // or relative distance below singular_rtol.
@@ -586,6 +589,7 @@ struct Recorder {
     negative_mass: Watch,
     tangential: Watch,
     deflection: Watch,
+    lag: Watch,
     has_mass_matrix: bool,
     has_diagnostics: bool,
 }
@@ -606,6 +610,7 @@ impl Recorder {
             negative_mass: Watch::NEW,
             tangential: Watch::NEW,
             deflection: Watch::NEW,
+            lag: Watch::NEW,
         }
     }
 
@@ -613,7 +618,7 @@ impl Recorder {
         self.shape.reversal_t.is_none() && self.x_dot_sign != 0.0 && y[4] * self.x_dot_sign < 0.0
     }
 
-    fn observe(&mut self, t: f64, y: &[f64; 6]) {
+    fn observe<M: Model + ?Sized>(&mut self, model: &M, t: f64, y: &[f64; 6]) {
         let sh = &mut self.shape;
         sh.delta_min = sh.delta_min.min(y[0]);
         sh.delta_max = sh.delta_max.max(y[0]);
@@ -636,16 +641,19 @@ impl Recorder {
         if self.params.kappa() == 0.0 || !self.has_diagnostics {
             return;
         }
+        let less = |a: f64, b: f64| a < b;
+        let more = |a: f64, b: f64| a > b;
+        if let Some(lag) = model.lag_number(y) {
+            self.lag.observe(t, lag, y[0], lag > LAG_WARN, more);
+        }
         let Diagnostics::Asymptotic {
             m_z,
             one_minus_3a,
             deflection_ratio,
-        } = diagnostics(&self.params, &State::from_array(y))
+        } = model.diagnostics(&State::from_array(y))
         else {
             return;
         };
-        let less = |a: f64, b: f64| a < b;
-        let more = |a: f64, b: f64| a > b;
         if self.has_mass_matrix {
             self.negative_mass.observe(t, m_z, y[0], m_z < 0.0, less);
             self.tangential
@@ -705,6 +713,23 @@ impl Recorder {
                      (largest {} at T = {:.4}): the first-order expansion in kappa is doubtful",
                     beyond(v, 3, DEFLECTION_WARN),
                     beyond(w.worst, 3, DEFLECTION_WARN),
+                    w.worst_t
+                ),
+                worst: w.worst,
+                worst_t: w.worst_t,
+            });
+        }
+        if let Some((t, v, _)) = self.lag.first {
+            let w = &self.lag;
+            out.push(Warning {
+                code: "large_lag",
+                t,
+                message: format!(
+                    "lag number tau max(|X_G'| / sqrt(Delta), |Delta'| / Delta) = {} > {LAG_WARN} at T = {t:.4} \
+                     (largest {} at T = {:.4}): the wall's lag is not small and the expansion in tau \
+                     is doubtful (docs/wall-laws.md)",
+                    beyond(v, 3, LAG_WARN),
+                    beyond(w.worst, 3, LAG_WARN),
                     w.worst_t
                 ),
                 worst: w.worst,
