@@ -21,10 +21,9 @@
 //! Every run is `softlub run --preset P --model full --wall W --kappa K
 //! [--tau T]` with the defaults (undeformed start, N = 201, L = 20, rtol
 //! floor 1e-4), except on the incompressible layer: N = 801, and its sliding
-//! runs (Figs. 5 and 7) only to T = 3. On that wall a node-to-node
-//! oscillation of the deflection grows in sliding runs; it does not enter the
-//! face gaps, hence not the forces, but it soon ends the run as a spurious
-//! contact (`docs/wall-laws.md`).
+//! runs (Figs. 5 and 7) sampled to T = 3 only. On that wall the deflection
+//! of a sliding run forms a front at about T = 2, where the run stops
+//! (`deflection_front`, `docs/wall-laws.md`).
 use softlub::closed_form::{delta_c1, delta_inf, u_c, u_inf};
 use softlub::full::{terminal_sliding_on, GridOptions, WallLaw};
 use softlub::{Params, Preset};
@@ -42,7 +41,8 @@ const KAPPA: f64 = 0.1;
 const TAUS: [f64; 2] = [0.1, 1.0];
 /// Grid of the incompressible layer's runs.
 const N_INC: usize = 801;
-/// End of the incompressible layer's sliding runs.
+/// End of the incompressible layer's sliding runs (they stop at the
+/// deflection front before it; the samples are spread over this span).
 const T_INC: f64 = 3.0;
 
 /// `preset` on every wall of `cases` to `t_end` (the incompressible layer on
