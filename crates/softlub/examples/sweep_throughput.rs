@@ -3,7 +3,8 @@
 //!
 //! `cargo run --release -p softlub --example sweep_throughput [N]`
 //! (`... sweep_throughput full [N]`: the full thin-film model instead, see
-//! [`full_model`])
+//! [`full_model`]; `... sweep_throughput batch [N] [ROUNDS]`: the scalar
+//! driver against the batch integrator, alternating, see [`side_by_side`])
 //! runs `N` (default 20000) trajectories with `X_G'(0)` in `[0, 5]`,
 //! `T_end = 50`, `rtol = 1e-8` (`atol = 1e-10`), asymptotic model, Fig. 5
 //! parameters (alpha = pi/4, xi = 1, kappa = 0.1, epsilon = 0.1), once with
@@ -18,7 +19,10 @@
 //! each other (same classes, stop times close), so a fast wrong answer does
 //! not pass.
 use softlub::solve::{ModelKind, SolveOptions};
-use softlub::sweep::{evaluate, Axis, Base, GridAxis, Outcome, Record, Sweep, Values};
+use softlub::sweep::{
+    evaluate, evaluate_records, Axis, Base, ClassifyOptions, GridAxis, Outcome, Record, Sweep,
+    Values,
+};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -65,9 +69,13 @@ fn sweep(n: u64, singular_rtol: f64) -> Sweep {
     Sweep::new(base, vec![axis], None).expect("valid sweep")
 }
 
-fn run_all(s: &Sweep, threads: usize) -> Vec<(Record, String)> {
+/// Every row of `s` on `threads` threads, in blocks of 64 rows; `batch`:
+/// each block through the batch integrator ([`evaluate_records`]), else row
+/// by row through the scalar driver ([`evaluate`]).
+fn run_all_with(s: &Sweep, threads: usize, batch: bool) -> Vec<(Record, String)> {
     let next = AtomicU64::new(0);
     let mut parts: Vec<Vec<(u64, Record, String)>> = Vec::new();
+    let o = ClassifyOptions::default();
     std::thread::scope(|sc| {
         let hs: Vec<_> = (0..threads)
             .map(|_| {
@@ -78,10 +86,21 @@ fn run_all(s: &Sweep, threads: usize) -> Vec<(Record, String)> {
                         if i >= s.len() {
                             break;
                         }
-                        for j in i..(i + 64).min(s.len()) {
-                            let (r, row) =
-                                evaluate(&s.setup(j).expect("validated"), &Default::default());
-                            out.push((j, r, row));
+                        let rows = i..(i + 64).min(s.len());
+                        if batch {
+                            let bases: Vec<_> = rows
+                                .clone()
+                                .map(|j| s.setup(j).expect("validated"))
+                                .collect();
+                            for (j, (r, e)) in rows.zip(evaluate_records(&bases, &o)) {
+                                let row = r.csv_fields(e.as_ref());
+                                out.push((j, r, row));
+                            }
+                        } else {
+                            for j in rows {
+                                let (r, row) = evaluate(&s.setup(j).expect("validated"), &o);
+                                out.push((j, r, row));
+                            }
                         }
                     }
                     out
@@ -93,6 +112,54 @@ fn run_all(s: &Sweep, threads: usize) -> Vec<(Record, String)> {
     let mut rows: Vec<_> = parts.into_iter().flatten().collect();
     rows.sort_by_key(|r| r.0);
     rows.into_iter().map(|r| (r.1, r.2)).collect()
+}
+
+fn run_all(s: &Sweep, threads: usize) -> Vec<(Record, String)> {
+    run_all_with(s, threads, false)
+}
+
+/// Scalar driver against the batch integrator on the same sweep, alternating
+/// (`rounds` rounds of scalar then batch, 2 threads): the rows must be
+/// identical; prints the median CPU time per trajectory of each.
+fn side_by_side(n: u64, rounds: usize) {
+    let s = sweep(n, 1e-11);
+    println!(
+        "scalar vs batch ({} lanes), {n} trajectories, singular_rtol 1e-11, 2 threads, \
+         {rounds} alternating rounds",
+        softlub::solve::batch::DEFAULT_LANES
+    );
+    let mut cpu: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    let mut first: Option<Vec<String>> = None;
+    let mut evals = [0.0; 2];
+    for _ in 0..rounds {
+        for (m, batch) in [false, true].into_iter().enumerate() {
+            let c0 = cpu_seconds();
+            let rows = run_all_with(&s, 2, batch);
+            cpu[m].push((cpu_seconds() - c0) * 1e6 / n as f64);
+            evals[m] = rows.iter().map(|r| r.0.rhs_evals).sum::<usize>() as f64 / n as f64;
+            let texts: Vec<String> = rows.into_iter().map(|r| r.1).collect();
+            match &first {
+                None => first = Some(texts),
+                Some(r) => assert!(r == &texts, "batch rows differ from the scalar rows"),
+            }
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (ms, mb) = (median(&mut cpu[0]), median(&mut cpu[1]));
+    for (name, m, all, e) in [
+        ("scalar", ms, &cpu[0], evals[0]),
+        ("batch", mb, &cpu[1], evals[1]),
+    ] {
+        println!(
+            "{name:>6}: CPU {m:.1} us/traj (rounds {all:.1?}) -> {:.2e}/min on 2 cores; \
+             rhs evals {e:.1}/traj",
+            2.0 * 60.0 * 1e6 / m
+        );
+    }
+    println!("rows identical; batch / scalar CPU time {:.3}", mb / ms);
 }
 
 /// The full thin-film model on the same sweep (`sweep_throughput full [N]`,
@@ -169,6 +236,20 @@ fn full_model(n: u64) {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().nth(1).as_deref() == Some("batch") {
+        let n = std::env::args()
+            .nth(2)
+            .map(|s| s.parse())
+            .transpose()?
+            .unwrap_or(20_000);
+        let rounds = std::env::args()
+            .nth(3)
+            .map(|s| s.parse())
+            .transpose()?
+            .unwrap_or(5);
+        side_by_side(n, rounds);
+        return Ok(());
+    }
     if std::env::args().nth(1).as_deref() == Some("full") {
         let n = std::env::args()
             .nth(2)

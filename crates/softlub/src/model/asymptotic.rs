@@ -162,6 +162,106 @@ impl Asymptotic {
     }
 }
 
+/// [`Asymptotic`] for `L` runs at once, lane `l` holding the coefficients of
+/// one model (possibly with different parameters and walls): the state
+/// derivative of every lane in one pass, with the same operations in the same
+/// order as [`Model::derivative`] of each model (so the same bits), written as
+/// loops over the lanes that the compiler turns into vector instructions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AsymptoticLanes<const L: usize> {
+    xi: [f64; L],
+    cos_a: [f64; L],
+    drive_x: [f64; L],
+    damp_x: [f64; L],
+    damp_t: [f64; L],
+    kz: [f64; L],
+    kx: [f64; L],
+    kt: [f64; L],
+    mz: [f64; L],
+    a: [f64; L],
+    squeeze: [f64; L],
+    cross: [f64; L],
+    /// 1 where the wall is steeper (`p = 1`), else 0.
+    steeper: [f64; L],
+}
+
+impl<const L: usize> AsymptoticLanes<L> {
+    /// Every lane holding `m`.
+    pub fn splat(m: &Asymptotic) -> Self {
+        let c = &m.c;
+        Self {
+            xi: [c.xi; L],
+            cos_a: [c.cos_a; L],
+            drive_x: [c.drive_x; L],
+            damp_x: [c.damp_x; L],
+            damp_t: [c.damp_t; L],
+            kz: [c.kz; L],
+            kx: [c.kx; L],
+            kt: [c.kt; L],
+            mz: [c.mz; L],
+            a: [c.a; L],
+            squeeze: [c.squeeze; L],
+            cross: [c.cross; L],
+            steeper: [if c.steeper { 1.0 } else { 0.0 }; L],
+        }
+    }
+
+    /// Put model `m` in lane `l` (`l < L`).
+    pub fn set(&mut self, l: usize, m: &Asymptotic) {
+        let c = &m.c;
+        self.xi[l] = c.xi;
+        self.cos_a[l] = c.cos_a;
+        self.drive_x[l] = c.drive_x;
+        self.damp_x[l] = c.damp_x;
+        self.damp_t[l] = c.damp_t;
+        self.kz[l] = c.kz;
+        self.kx[l] = c.kx;
+        self.kt[l] = c.kt;
+        self.mz[l] = c.mz;
+        self.a[l] = c.a;
+        self.squeeze[l] = c.squeeze;
+        self.cross[l] = c.cross;
+        self.steeper[l] = if c.steeper { 1.0 } else { 0.0 };
+    }
+
+    /// `dy = f(y)` in every lane (`y[i][l]`: component `i` of lane `l`), no
+    /// domain checks: a lane outside `Delta > 0` or on a singular height
+    /// gets non-finite values, which the caller masks.
+    #[inline(always)]
+    pub fn derivative(&self, y: &[[f64; L]; 6], dy: &mut [[f64; L]; 6]) {
+        for l in 0..L {
+            let (d, dd, xd, td) = (y[0][l], y[3][l], y[4][l], y[5][l]);
+            let sq = d.sqrt();
+            let inv_d = 1.0 / d;
+            let inv_sq = inv_d * sq;
+            let d_m15 = inv_d * inv_sq;
+            let d_m25 = d_m15 * inv_d;
+            let d_m35 = d_m25 * inv_d;
+            // wall_factor: 1/Delta (the same quotient as inv_d) or exactly 1
+            let w = if self.steeper[l] != 0.0 { inv_d } else { 1.0 };
+            let (d_m25, d_m35) = (d_m25 * w, d_m35 * w);
+            let slip = td - xd;
+            let f_z = -self.xi[l] * dd * d_m15
+                - self.kz[l] * (self.squeeze[l] * dd * dd * inv_d - slip * slip) * d_m35
+                - self.cos_a[l];
+            let f_x = -self.damp_x[l] * xd * inv_sq
+                - self.kx[l] * dd * (self.cross[l] * xd - td) * d_m35
+                + self.drive_x[l];
+            let f_t =
+                -self.damp_t[l] * td * inv_sq - self.kt[l] * dd * (self.cross[l] * td - xd) * d_m35;
+            let mz = 1.0 - self.mz[l] * d_m35;
+            let a = self.a[l] * d_m25;
+            let inv_det_t = 1.0 / (1.0 - 3.0 * a);
+            dy[0][l] = y[3][l];
+            dy[1][l] = y[4][l];
+            dy[2][l] = y[5][l];
+            dy[3][l] = f_z / mz;
+            dy[4][l] = ((1.0 - 2.0 * a) * f_x - a * f_t) * inv_det_t;
+            dy[5][l] = ((1.0 - a) * f_t - 2.0 * a * f_x) * inv_det_t;
+        }
+    }
+}
+
 /// `m_z = 1 - (15/8) kappa xi / Delta^(7/2)` (docs/theory.md Eq. 2.3).
 pub(crate) fn m_z(p: &Params, delta: f64) -> f64 {
     1.0 - CYLINDER.normal_mass * p.kappa() * p.xi() / (delta.powi(3) * delta.sqrt())

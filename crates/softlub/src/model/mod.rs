@@ -18,8 +18,8 @@ mod kelvin_voigt;
 mod order_reduced;
 mod rigid;
 
-pub use asymptotic::Asymptotic;
 pub(crate) use asymptotic::{a_coef as asymptotic_a, m_z as asymptotic_m_z};
+pub use asymptotic::{Asymptotic, AsymptoticLanes};
 pub use kelvin_voigt::KelvinVoigtAsymptotic;
 pub use order_reduced::OrderReduced;
 pub use rigid::Rigid;

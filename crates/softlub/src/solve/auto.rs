@@ -39,7 +39,7 @@ pub const STIFF_H_LAMBDA: f64 = 4.0;
 /// Number of stiff-looking accepted steps that triggers the switch.
 pub const STIFF_STEPS: usize = 15;
 /// Consecutive non-stiff steps that reset the stiff count.
-const NONSTIFF_RESET: usize = 6;
+pub(super) const NONSTIFF_RESET: usize = 6;
 
 #[derive(Debug, Clone)]
 enum Inner<const N: usize> {
@@ -91,6 +91,39 @@ impl<const N: usize> AutoStepper<N> {
             switch_pending: false,
             switched_at: None,
         })
+    }
+
+    /// The stepper that a run integrated with `method` by DOP853 alone would
+    /// be after the steps `d` has taken: the stiffness count `stiff`,
+    /// `nonstiff` and a pending switch as [`AutoStepper::step`] left them
+    /// (used by the batch integrator to hand a run back to the scalar path).
+    pub(super) fn from_dop853(
+        method: Method,
+        d: Dop853<N>,
+        stiff: usize,
+        nonstiff: usize,
+        switch_pending: bool,
+    ) -> Self {
+        Self {
+            method,
+            rtol: d.rtol,
+            atol: d.atol,
+            inner: Inner::Dop(d),
+            retired: Counters::default(),
+            stiff,
+            nonstiff,
+            switch_pending,
+            switched_at: None,
+        }
+    }
+
+    /// The DOP853 integrating now, with the stiffness count (`stiff`,
+    /// `nonstiff`), if RADAU5 has not taken over and no switch is pending.
+    pub(super) fn as_dop853(&self) -> Option<(&Dop853<N>, usize, usize)> {
+        match &self.inner {
+            Inner::Dop(d) if !self.switch_pending => Some((d, self.stiff, self.nonstiff)),
+            _ => None,
+        }
     }
 
     /// Time at which [`Method::Auto`] switched to RADAU5, if it did.

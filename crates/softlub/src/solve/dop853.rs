@@ -37,17 +37,17 @@ impl<const N: usize, F: FnMut(f64, &[f64; N], &mut [f64; N]) -> bool> OdeRhs<N> 
     }
 }
 
-const SAFETY: f64 = 0.9;
+pub(super) const SAFETY: f64 = 0.9;
 
 /// `x^(-1/8)` with three square roots (cheaper than `powf`).
 #[inline]
-fn inv_eighth_root(x: f64) -> f64 {
+pub(super) fn inv_eighth_root(x: f64) -> f64 {
     1.0 / x.sqrt().sqrt().sqrt()
 }
-const MIN_FACTOR: f64 = 0.2;
-const MAX_FACTOR: f64 = 10.0;
+pub(super) const MIN_FACTOR: f64 = 0.2;
+pub(super) const MAX_FACTOR: f64 = 10.0;
 /// Step shrink factor when a stage leaves the domain.
-const DOMAIN_FACTOR: f64 = 0.25;
+pub(super) const DOMAIN_FACTOR: f64 = 0.25;
 
 /// Counters of one integration.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -77,22 +77,22 @@ impl std::ops::Add for Counters {
 /// The moving state of a DOP853 integration (the problem is the [`OdeRhs`]).
 #[derive(Debug, Clone)]
 pub struct Dop853<const N: usize> {
-    rtol: f64,
-    atol: f64,
-    t: f64,
-    y: [f64; N],
-    f: [f64; N],
-    h: f64,
-    t_old: f64,
-    y_old: [f64; N],
-    f_old: [f64; N],
-    k: [[f64; N]; 16],
-    dense: [[f64; N]; 7],
-    dense_ready: bool,
+    pub(super) rtol: f64,
+    pub(super) atol: f64,
+    pub(super) t: f64,
+    pub(super) y: [f64; N],
+    pub(super) f: [f64; N],
+    pub(super) h: f64,
+    pub(super) t_old: f64,
+    pub(super) y_old: [f64; N],
+    pub(super) f_old: [f64; N],
+    pub(super) k: [[f64; N]; 16],
+    pub(super) dense: [[f64; N]; 7],
+    pub(super) dense_ready: bool,
     /// State of the last stage (c = 1) of the last attempted step.
-    y_stage12: [f64; N],
+    pub(super) y_stage12: [f64; N],
     /// Stiffness indicator `h |lambda|` of the last accepted step.
-    h_lambda: f64,
+    pub(super) h_lambda: f64,
     /// Counters so far.
     pub counters: Counters,
 }

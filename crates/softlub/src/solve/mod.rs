@@ -15,10 +15,12 @@ pub use outcome::{
 };
 
 pub mod auto;
+pub mod batch;
 pub mod cancel;
 pub mod dop853;
 mod dop853_stages;
 mod dop853_tableau;
+mod lanes;
 pub mod radau5;
 mod run;
 pub mod stepper;

@@ -101,240 +101,346 @@ pub fn run<M: Model + ?Sized>(
     initial: InitialState,
     opts: &SolveOptions,
 ) -> Result<Run> {
-    opts.validate()?;
-    let p = *model.params();
-    let y0 = initial.state().to_array();
-    let lub = 1.0 / p.epsilon();
-    let floor = opts.contact_floor;
-    if y0[0] <= floor {
-        return Err(Error::InvalidParameter {
-            field: "delta0",
-            value: y0[0],
-            allowed: "above the contact floor",
-        });
+    match Driver::start(model, initial, opts)? {
+        Start::Done(r) => Ok(r),
+        Start::Running(d, ode) => (*d).run_from(ode),
     }
-    // The admissible side of each singular height is the side we start on.
-    let sides: Vec<(SingularHeight, f64)> = model
-        .singular_heights()
-        .into_iter()
-        .filter(|s| s.height > 0.0)
-        .map(|s| (s, (y0[0] - s.height).signum()))
-        .collect();
+}
 
-    let times: Vec<f64> = match &opts.output {
-        Output::Uniform(n) => (0..*n)
-            .map(|i| opts.t_end * i as f64 / (*n - 1) as f64)
-            .collect(),
-        Output::Times(ts) => ts.clone(),
-        Output::EndsOnly => vec![0.0],
-    };
-    let kind = model.kind();
-    let mut rec = Recorder::new(
-        &p,
-        kind == crate::solve::ModelKind::Asymptotic,
-        !kind.diagnostic_names().is_empty(),
-    );
-    let mut next = 0;
-    let mut samples = Vec::with_capacity(times.len() + 1);
-    let sample = |t: f64, y: &[f64; 6]| {
+/// How [`Driver::start`] began: a run that is already over (it starts on a
+/// singular height), or a driver with its integrator at the initial state.
+// The running variant is the common one and is taken apart at once.
+#[allow(clippy::large_enum_variant)]
+pub(super) enum Start<'a, M: ?Sized> {
+    Done(Run),
+    Running(Box<Driver<'a, M>>, AutoStepper<6>),
+}
+
+/// Everything the run loop keeps besides the integrator: the barriers, the
+/// output times and samples, the recorder. The loop is split into
+/// [`Driver::before_step`], the integrator's step and [`Driver::after_step`]
+/// so that a batch integrator ([`super::batch`]) can take the steps of several
+/// runs and leave each run's bookkeeping to its own driver, with the same
+/// decisions as [`run`] makes.
+pub(super) struct Driver<'a, M: ?Sized> {
+    model: &'a M,
+    p: crate::params::Params,
+    initial: InitialState,
+    opts: &'a SolveOptions,
+    sides: Vec<(SingularHeight, f64)>,
+    /// The admissible interval of the gap (see [`ModelRhs`]).
+    pub(super) lo: f64,
+    pub(super) hi: f64,
+    lub: f64,
+    floor: f64,
+    times: Vec<f64>,
+    next: usize,
+    samples: Vec<Sample>,
+    rec: Recorder,
+    contact_tol: f64,
+    approach_fraction: f64,
+}
+
+impl<'a, M: Model + ?Sized> Driver<'a, M> {
+    /// Validate, set up the barriers and the output, and start the integrator.
+    pub(super) fn start(
+        model: &'a M,
+        initial: InitialState,
+        opts: &'a SolveOptions,
+    ) -> Result<Start<'a, M>> {
+        opts.validate()?;
+        let p = *model.params();
+        let y0 = initial.state().to_array();
+        let lub = 1.0 / p.epsilon();
+        let floor = opts.contact_floor;
+        if y0[0] <= floor {
+            return Err(Error::InvalidParameter {
+                field: "delta0",
+                value: y0[0],
+                allowed: "above the contact floor",
+            });
+        }
+        // The admissible side of each singular height is the side we start on.
+        let sides: Vec<(SingularHeight, f64)> = model
+            .singular_heights()
+            .into_iter()
+            .filter(|s| s.height > 0.0)
+            .map(|s| (s, (y0[0] - s.height).signum()))
+            .collect();
+
+        let times: Vec<f64> = match &opts.output {
+            Output::Uniform(n) => (0..*n)
+                .map(|i| opts.t_end * i as f64 / (*n - 1) as f64)
+                .collect(),
+            Output::Times(ts) => ts.clone(),
+            Output::EndsOnly => vec![0.0],
+        };
+        let kind = model.kind();
+        let rec = Recorder::new(
+            &p,
+            kind == crate::solve::ModelKind::Asymptotic,
+            !kind.diagnostic_names().is_empty(),
+        );
+        // The admissible gaps form one open interval (lo, hi): above the floor
+        // and every singular height we start above, below those we start under.
+        let lo = sides
+            .iter()
+            .filter(|(_, side)| *side > 0.0)
+            .map(|(s, _)| s.height)
+            .fold(floor, f64::max);
+        let hi = sides
+            .iter()
+            .filter(|(_, side)| *side < 0.0)
+            .map(|(s, _)| s.height)
+            .fold(f64::INFINITY, f64::min);
+        let mut d = Driver {
+            model,
+            p,
+            initial,
+            opts,
+            sides,
+            lo,
+            hi,
+            lub,
+            floor,
+            samples: Vec::with_capacity(times.len() + 1),
+            times,
+            next: 0,
+            rec,
+            contact_tol: (floor * opts.singular_rtol).max(1e-12),
+            approach_fraction: (2.0 * opts.rtol.powf(0.125)).clamp(0.05, 0.3),
+        };
+        while d.next < d.times.len() && d.times[d.next] <= 0.0 {
+            let s = d.sample(d.times[d.next], &y0);
+            d.samples.push(s);
+            d.next += 1;
+        }
+
+        // Singular from the start?
+        if let Some((s, _)) = d.sides.iter().find(|(_, side)| *side == 0.0) {
+            let stop = singular_stop(model, 0.0, &y0, s);
+            return d.finish(stop, Default::default()).map(Start::Done);
+        }
+
+        let mut rhs = d.rhs();
+        let ode = AutoStepper::new(opts.method, &mut rhs, 0.0, y0, opts.rtol, opts.atol)
+            .map_err(|e| match e {
+                // Name the inputs that make the forces non-finite at the start.
+                Error::InvalidParameter {
+                    field: "initial state",
+                    ..
+                } => {
+                    use crate::format::Num;
+                    Error::Inconsistent(format!(
+                        "the forces at the initial state (delta0 = {}, x_dot0 = {}, theta_dot0 = {}) \
+                         are not finite with alpha = {}, xi = {}, kappa = {}, epsilon = {}: \
+                         one of these inputs is too large or too small",
+                        Num(y0[0]),
+                        Num(y0[4]),
+                        Num(y0[5]),
+                        Num(p.alpha()),
+                        Num(p.xi()),
+                        Num(p.kappa()),
+                        Num(p.epsilon())
+                    ))
+                }
+                e => e,
+            })?;
+        d.rec.observe(0.0, &y0);
+        Ok(Start::Running(Box::new(d), ode))
+    }
+
+    /// The model's derivative as the integrators see it (domain-checked).
+    pub(super) fn rhs(&self) -> ModelRhs<'a, M> {
+        ModelRhs {
+            model: self.model,
+            lo: self.lo,
+            hi: self.hi,
+        }
+    }
+
+    fn sample(&self, t: f64, y: &[f64; 6]) -> Sample {
         let state = State::from_array(y);
         Sample {
             t,
             state,
-            diag: model.diagnostics(&state),
-        }
-    };
-    while next < times.len() && times[next] <= 0.0 {
-        samples.push(sample(times[next], &y0));
-        next += 1;
-    }
-
-    let finish =
-        |samples: Vec<Sample>, stop: Stop, rec: Recorder, counters: super::dop853::Counters| {
-            let mut samples = samples;
-            if samples.last().is_none_or(|s| s.t < stop.t) {
-                let y = stop.state.to_array();
-                samples.push(sample(stop.t, &y));
-            }
-            Ok(Run {
-                trajectory: Trajectory {
-                    model: model.kind(),
-                    params: p,
-                    initial,
-                    samples,
-                    stop,
-                    warnings: rec.warnings(),
-                    stats: Stats {
-                        steps: counters.steps,
-                        rejected: counters.rejected,
-                        rhs_evals: counters.rhs_evals,
-                        jac_evals: counters.jac_evals,
-                    },
-                },
-                shape: rec.shape,
-            })
-        };
-
-    // Singular from the start?
-    for (s, side) in &sides {
-        if *side == 0.0 {
-            let stop = singular_stop(model, 0.0, &y0, s);
-            return finish(samples, stop, rec, Default::default());
+            diag: self.model.diagnostics(&state),
         }
     }
 
-    // The admissible gaps form one open interval (lo, hi): above the floor
-    // and every singular height we start above, below those we start under.
-    let lo = sides
-        .iter()
-        .filter(|(_, side)| *side > 0.0)
-        .map(|(s, _)| s.height)
-        .fold(floor, f64::max);
-    let hi = sides
-        .iter()
-        .filter(|(_, side)| *side < 0.0)
-        .map(|(s, _)| s.height)
-        .fold(f64::INFINITY, f64::min);
-    let mut rhs = ModelRhs { model, lo, hi };
-    let mut ode = AutoStepper::new(opts.method, &mut rhs, 0.0, y0, opts.rtol, opts.atol).map_err(
-        |e| match e {
-            // Name the inputs that make the forces non-finite at the start.
-            Error::InvalidParameter {
-                field: "initial state",
-                ..
-            } => {
-                use crate::format::Num;
-                Error::Inconsistent(format!(
-                    "the forces at the initial state (delta0 = {}, x_dot0 = {}, theta_dot0 = {}) \
-                     are not finite with alpha = {}, xi = {}, kappa = {}, epsilon = {}: \
-                     one of these inputs is too large or too small",
-                    Num(y0[0]),
-                    Num(y0[4]),
-                    Num(y0[5]),
-                    Num(p.alpha()),
-                    Num(p.xi()),
-                    Num(p.kappa()),
-                    Num(p.epsilon())
-                ))
-            }
-            e => e,
-        },
-    )?;
-    rec.observe(0.0, &y0);
-    let contact_tol = (floor * opts.singular_rtol).max(1e-12);
-
-    let approach_fraction = (2.0 * opts.rtol.powf(0.125)).clamp(0.05, 0.3);
-    loop {
-        super::cancel::check()?;
-        if ode.counters().steps >= opts.max_steps {
+    /// The run loop from the integrator's present state to the stop.
+    pub(super) fn run_from(mut self, mut ode: AutoStepper<6>) -> Result<Run> {
+        let mut rhs = self.rhs();
+        loop {
             let c = ode.counters();
+            let h_max = self.before_step(ode.t(), ode.y(), ode.f(), c, ode.is_implicit())?;
+            if let Err(e) = ode.step(&mut rhs, self.opts.t_end, h_max) {
+                return self.step_failed(e, ode.t(), ode.y(), ode.counters());
+            }
+            if let Some(r) = self.after_step(&mut ode) {
+                return r;
+            }
+        }
+    }
+
+    /// Before a step from `(t, y)` (derivative `f`): the cancellation flag,
+    /// the step budget, and the longest step allowed towards the barriers.
+    ///
+    /// # Errors
+    /// [`Error::Cancelled`]; [`Error::SolverFailed`] after `max_steps`.
+    pub(super) fn before_step(
+        &self,
+        t: f64,
+        y: &[f64; 6],
+        f: &[f64; 6],
+        c: super::dop853::Counters,
+        implicit: bool,
+    ) -> Result<f64> {
+        super::cancel::check()?;
+        if c.steps >= self.opts.max_steps {
             return Err(Error::solver_failed(
                 Error::TooManySteps {
-                    t: ode.t(),
-                    max_steps: opts.max_steps,
+                    t,
+                    max_steps: self.opts.max_steps,
                 },
-                ode.t(),
+                t,
                 c.steps,
                 c.rhs_evals,
-                State::from_array(ode.y()),
+                State::from_array(y),
             ));
         }
         // RADAU5's simplified Newton iteration tolerates a longer approach
         // step than DOP853's error control does at tight tolerances.
-        let fraction = if ode.is_implicit() {
-            approach_fraction.max(IMPLICIT_APPROACH_FRACTION)
+        let fraction = if implicit {
+            self.approach_fraction.max(IMPLICIT_APPROACH_FRACTION)
         } else {
-            approach_fraction
+            self.approach_fraction
         };
-        let h_max = approach_limit(&sides, floor, ode.y(), ode.f(), fraction);
-        if let Err(e) = ode.step(&mut rhs, opts.t_end, h_max) {
-            // A step-size collapse next to a singular height or the floor is
-            // that event: either reached to round-off, or a finite-time
-            // blow-up of the velocities on the way into it (the tangential
-            // block drives |X_G'|, |Theta'| to infinity before Delta_t).
-            let y = *ode.y();
-            let t = ode.t();
-            if let Some((s, _)) = sides
-                .iter()
-                .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < SINGULAR_COLLAPSE_RTOL)
-            {
-                return finish(samples, singular_stop(model, t, &y, s), rec, ode.counters());
-            }
-            if y[0] - floor < 1e-6 * floor.max(1e-3) {
-                let stop = Stop {
-                    t,
-                    reason: StopReason::Contact { floor },
-                    state: State::from_array(&y),
-                };
-                return finish(samples, stop, rec, ode.counters());
-            }
-            if matches!(e, Error::StepSizeTooSmall { .. }) {
-                return finish(samples, blow_up_stop(t, &y), rec, ode.counters());
-            }
-            let c = ode.counters();
-            return Err(Error::solver_failed(
-                e,
-                t,
-                c.steps,
-                c.rhs_evals,
-                State::from_array(&y),
-            ));
+        Ok(approach_limit(&self.sides, self.floor, y, f, fraction))
+    }
+
+    /// A failed step at `(t, y)`.
+    ///
+    /// A step-size collapse next to a singular height or the floor is that
+    /// event: either reached to round-off, or a finite-time blow-up of the
+    /// velocities on the way into it (the tangential block drives |X_G'|,
+    /// |Theta'| to infinity before Delta_t).
+    pub(super) fn step_failed(
+        &mut self,
+        e: Error,
+        t: f64,
+        y: &[f64; 6],
+        c: super::dop853::Counters,
+    ) -> Result<Run> {
+        let y = *y;
+        if let Some((s, _)) = self
+            .sides
+            .iter()
+            .find(|(s, _)| ((y[0] - s.height) / s.height).abs() < SINGULAR_COLLAPSE_RTOL)
+        {
+            let stop = singular_stop(self.model, t, &y, s);
+            return self.finish(stop, c);
         }
+        if y[0] - self.floor < 1e-6 * self.floor.max(1e-3) {
+            let stop = Stop {
+                t,
+                reason: StopReason::Contact { floor: self.floor },
+                state: State::from_array(&y),
+            };
+            return self.finish(stop, c);
+        }
+        if matches!(e, Error::StepSizeTooSmall { .. }) {
+            return self.finish(blow_up_stop(t, &y), c);
+        }
+        Err(Error::solver_failed(
+            e,
+            t,
+            c.steps,
+            c.rhs_evals,
+            State::from_array(&y),
+        ))
+    }
+
+    /// Whether the step just taken to `(t, y)` needs the dense output: the
+    /// gap left the lubricated range, a sample is due or `X_G'` reversed.
+    pub(super) fn needs_dense(&self, t: f64, y: &[f64; 6]) -> bool {
+        y[0] > self.lub
+            || (self.next < self.times.len() && self.times[self.next] <= t)
+            || self.rec.reversal_pending(y)
+    }
+
+    /// After an accepted step: events on the dense output, samples, the
+    /// recorder, the barriers and the end time; the run when it stops here.
+    pub(super) fn after_step(&mut self, ode: &mut AutoStepper<6>) -> Option<Result<Run>> {
         let (t, y) = (ode.t(), *ode.y());
+        let mut rhs = self.rhs();
 
         // Lubrication lost: locate Delta = 1/eps on the dense output.
-        if y[0] > lub {
+        if y[0] > self.lub {
             ode.prepare_dense(&mut rhs);
+            let lub = self.lub;
             let tc = bisect(ode.t_old(), t, |s| ode.interpolate(s)[0] - lub);
             let yc = ode.interpolate(tc);
-            emit(&mut samples, &times, &mut next, tc, |s| {
-                sample(s, &ode.interpolate(s))
-            });
+            self.emit(tc, |s| ode.interpolate(s));
             let stop = Stop {
                 t: tc,
                 reason: StopReason::LubricationLost { threshold: lub },
                 state: State::from_array(&yc),
             };
-            return finish(samples, stop, rec, ode.counters());
+            return Some(self.finish(stop, ode.counters()));
         }
-        let needs_dense = (next < times.len() && times[next] <= t) || rec.reversal_pending(&y);
+        let needs_dense = (self.next < self.times.len() && self.times[self.next] <= t)
+            || self.rec.reversal_pending(&y);
         if needs_dense {
             ode.prepare_dense(&mut rhs);
-            emit(&mut samples, &times, &mut next, t, |s| {
-                sample(s, &ode.interpolate(s))
-            });
-            if rec.reversal_pending(&y) {
-                let tr = bisect(ode.t_old(), t, |s| ode.interpolate(s)[4] * rec.x_dot_sign);
-                rec.shape.reversal_t = Some(tr);
+            self.emit(t, |s| ode.interpolate(s));
+            if self.rec.reversal_pending(&y) {
+                let sign = self.rec.x_dot_sign;
+                let tr = bisect(ode.t_old(), t, |s| ode.interpolate(s)[4] * sign);
+                self.rec.shape.reversal_t = Some(tr);
             }
         }
-        rec.observe(t, &y);
+        self.after_step_plain(t, &y, ode.f(), ode.counters())
+    }
+
+    /// [`Driver::after_step`] without the dense output (valid when
+    /// [`Driver::needs_dense`] is false): the recorder, the barriers and the
+    /// end time at the new `(t, y)` with derivative `f`.
+    pub(super) fn after_step_plain(
+        &mut self,
+        t: f64,
+        y: &[f64; 6],
+        f: &[f64; 6],
+        c: super::dop853::Counters,
+    ) -> Option<Result<Run>> {
+        let y = *y;
+        self.rec.observe(t, &y);
 
         // Arrival at a barrier: predicted remaining time below arrival_tol,
         // or relative distance below singular_rtol.
-        let f = *ode.f();
-        for (s, side) in &sides {
+        let opts = self.opts;
+        for (s, side) in &self.sides {
             let dist = side * (y[0] - s.height);
             let dt = time_to_barrier(dist, -side * y[3], -side * f[3]);
             if dt < opts.arrival_tol || dist / s.height < opts.singular_rtol {
-                let stop = singular_stop(model, arrival_time(t, dt), &y, s);
-                return finish(samples, stop, rec, ode.counters());
+                let stop = singular_stop(self.model, arrival_time(t, dt), &y, s);
+                return Some(self.finish(stop, c));
             }
         }
-        let dist = y[0] - floor;
+        let dist = y[0] - self.floor;
         let dt = time_to_barrier(dist, -y[3], -f[3]);
         if dt < opts.arrival_tol && dist > BLOW_UP_MIN_GAP {
             // "Arriving" at the floor within arrival_tol from a finite
             // distance means a diverging velocity, not a contact.
-            return finish(samples, blow_up_stop(t, &y), rec, ode.counters());
+            return Some(self.finish(blow_up_stop(t, &y), c));
         }
-        if dt < opts.arrival_tol || dist < contact_tol {
+        if dt < opts.arrival_tol || dist < self.contact_tol {
             let stop = Stop {
                 t: arrival_time(t, dt),
-                reason: StopReason::Contact { floor },
+                reason: StopReason::Contact { floor: self.floor },
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters());
+            return Some(self.finish(stop, c));
         }
         if t >= opts.t_end {
             let stop = Stop {
@@ -342,8 +448,45 @@ pub fn run<M: Model + ?Sized>(
                 reason: StopReason::EndTime,
                 state: State::from_array(&y),
             };
-            return finish(samples, stop, rec, ode.counters());
+            return Some(self.finish(stop, c));
         }
+        None
+    }
+
+    /// Push the samples due up to `t_max`, from the dense output `at`.
+    fn emit(&mut self, t_max: f64, at: impl Fn(f64) -> [f64; 6]) {
+        while self.next < self.times.len() && self.times[self.next] <= t_max {
+            let t = self.times[self.next];
+            let s = self.sample(t, &at(t));
+            self.samples.push(s);
+            self.next += 1;
+        }
+    }
+
+    /// The finished run (the samples so far, a last sample at the stop).
+    fn finish(&mut self, stop: Stop, counters: super::dop853::Counters) -> Result<Run> {
+        let mut samples = std::mem::take(&mut self.samples);
+        if samples.last().is_none_or(|s| s.t < stop.t) {
+            let y = stop.state.to_array();
+            samples.push(self.sample(stop.t, &y));
+        }
+        Ok(Run {
+            trajectory: Trajectory {
+                model: self.model.kind(),
+                params: self.p,
+                initial: self.initial,
+                samples,
+                stop,
+                warnings: self.rec.warnings(),
+                stats: Stats {
+                    steps: counters.steps,
+                    rejected: counters.rejected,
+                    rhs_evals: counters.rhs_evals,
+                    jac_evals: counters.jac_evals,
+                },
+            },
+            shape: self.rec.shape,
+        })
     }
 }
 
@@ -382,7 +525,7 @@ const IMPLICIT_APPROACH_FRACTION: f64 = 0.3;
 /// A model's state derivative as the integrators see it: states whose gap
 /// lies outside the admissible interval `(lo, hi)` are refused, and the
 /// model's closed-form Jacobian is offered when it has one.
-struct ModelRhs<'a, M: ?Sized> {
+pub(super) struct ModelRhs<'a, M: ?Sized> {
     model: &'a M,
     lo: f64,
     hi: f64,
@@ -450,20 +593,6 @@ fn time_to_barrier(dist: f64, v: f64, a: f64) -> f64 {
         dist / v
     } else {
         f64::INFINITY
-    }
-}
-
-/// Push the samples due up to `t_max`.
-fn emit(
-    samples: &mut Vec<Sample>,
-    times: &[f64],
-    next: &mut usize,
-    t_max: f64,
-    at: impl Fn(f64) -> Sample,
-) {
-    while *next < times.len() && times[*next] <= t_max {
-        samples.push(at(times[*next]));
-        *next += 1;
     }
 }
 

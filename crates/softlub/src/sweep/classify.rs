@@ -324,6 +324,56 @@ pub fn evaluate_record(base: &super::Base, o: &ClassifyOptions) -> (Record, Opti
     }
 }
 
+/// [`evaluate_record`] for many points, in order: the points of the
+/// asymptotic model (not on a Kelvin–Voigt wall, with DOP853 or the
+/// automatic method) are integrated together by the batch integrator
+/// ([`crate::solve::batch`]), which gives the same runs bit for bit; the
+/// others one by one.
+pub fn evaluate_records(
+    bases: &[super::Base],
+    o: &ClassifyOptions,
+) -> Vec<(Record, Option<Error>)> {
+    use crate::solve::batch::{run_batch_default, Job};
+    let mut out: Vec<Option<(Record, Option<Error>)>> = vec![None; bases.len()];
+    let mut jobs = Vec::new();
+    let mut at = Vec::new();
+    for (i, b) in bases.iter().enumerate() {
+        if !batchable(b) {
+            out[i] = Some(evaluate_record(b, o));
+            continue;
+        }
+        match b.validate() {
+            Err(e) => out[i] = Some((Record::from_error(&e), Some(e))),
+            Ok(()) => {
+                jobs.push(Job {
+                    model: crate::model::Asymptotic::on(b.params, b.wall_coefficients()),
+                    initial: b.initial,
+                    opts: b.opts.clone(),
+                });
+                at.push(i);
+            }
+        }
+    }
+    for (r, i) in run_batch_default(&jobs).into_iter().zip(at) {
+        let b = &bases[i];
+        out[i] = Some(match r {
+            Ok(r) => (Record::from_run(&r, b.model, &b.full.wall, o), None),
+            Err(e) => (Record::from_error(&e), Some(e)),
+        });
+    }
+    out.into_iter()
+        .zip(bases)
+        .map(|(r, b)| r.unwrap_or_else(|| evaluate_record(b, o)))
+        .collect()
+}
+
+/// Whether the batch integrator takes this point (see [`evaluate_records`]).
+fn batchable(b: &super::Base) -> bool {
+    b.model == ModelKind::Asymptotic
+        && !matches!(b.full.wall, WallLaw::KelvinVoigt { .. })
+        && b.opts.method != crate::solve::Method::Radau5
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

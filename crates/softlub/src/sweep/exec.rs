@@ -2,10 +2,10 @@
 //! scans the sedimentation–sliding threshold over many values.
 //!
 //! A front end drives it with two things of its own: a callback that gets
-//! every [`Event`] (progress after each row, notices such as a chunk that
+//! every [`Event`] (progress after each group of rows, notices such as a chunk that
 //! failed its check) from worker threads, and a cancellation flag it may
 //! set at any time (Ctrl-C in a terminal or in Python, a button on a web
-//! page). Cancellation is seen before every row: the rows in flight finish,
+//! page). Cancellation is seen before every group of rows: the rows in flight finish,
 //! no partial chunk is written, the finished chunks and the manifest are
 //! kept, and [`run`] returns [`Error::Cancelled`]; rerunning resumes.
 //!
@@ -22,6 +22,11 @@ use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
+
+/// Rows a worker integrates together ([`SweepSpec::rows`]: the batch
+/// integrator fills its lanes from them); progress is reported and
+/// cancellation seen once per such group.
+const BATCH_ROWS: u64 = 64;
 
 /// Largest worker thread count accepted.
 pub const MAX_THREADS: usize = 256;
@@ -193,13 +198,20 @@ pub fn run(
         let (s, e) = m.chunk_rows(c);
         let rows: Option<Vec<Vec<u8>>> = pool.install(|| {
             (s..e)
+                .step_by(BATCH_ROWS as usize)
+                .collect::<Vec<u64>>()
                 .into_par_iter()
-                .map(|i| {
+                .map(|g| {
                     if cancel.load(Ordering::Relaxed) {
                         return None;
                     }
-                    let r = spec.row(i).to_csv();
-                    let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    let end = (g + BATCH_ROWS).min(e);
+                    let r: Vec<u8> = spec
+                        .rows(g..end)
+                        .iter()
+                        .flat_map(|row| row.to_csv())
+                        .collect();
+                    let d = done.fetch_add(end - g, Ordering::Relaxed) + end - g;
                     on_event(Event::Progress { done: d, total });
                     Some(r)
                 })

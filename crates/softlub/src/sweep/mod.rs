@@ -57,8 +57,8 @@ mod threshold;
 
 pub use axis::{Axis, Sample, SampleMethod, Values};
 pub use classify::{
-    classify, csv_num, evaluate, evaluate_record, is_steady, ClassifyOptions, Outcome, Record,
-    RECORD_COLUMNS,
+    classify, csv_num, evaluate, evaluate_record, evaluate_records, is_steady, ClassifyOptions,
+    Outcome, Record, RECORD_COLUMNS,
 };
 pub use config::SweepConfig;
 pub use plan::{Base, GridAxis, Sweep};

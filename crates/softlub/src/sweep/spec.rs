@@ -260,6 +260,29 @@ impl SweepSpec {
         header(&self.axis_names())
     }
 
+    /// [`SweepSpec::row`] for the rows `rows` (each `< len()`), in order,
+    /// the asymptotic rows integrated together by the batch integrator
+    /// ([`super::evaluate_records`]): the same rows.
+    pub fn rows(&self, rows: std::ops::Range<u64>) -> Vec<Row> {
+        let bases: Vec<(u64, Option<super::Base>)> = rows
+            .map(|i| (i, self.sweep.base().with(&self.sweep.point(i)).ok()))
+            .collect();
+        let valid: Vec<super::Base> = bases.iter().filter_map(|(_, b)| b.clone()).collect();
+        let mut done = super::evaluate_records(&valid, &self.classify).into_iter();
+        bases
+            .into_iter()
+            .map(|(i, b)| match b.and_then(|_| done.next()) {
+                Some((rec, e)) => Row {
+                    axes: self.sweep.point(i).iter().map(|p| p.1).collect(),
+                    fields: ResultFields::new(&rec, e.as_ref()),
+                },
+                // An invalid point (cannot happen: Sweep::new checked every
+                // axis' bounds) is reported as row() reports it.
+                None => self.row(i),
+            })
+            .collect()
+    }
+
     /// Integrate and classify row `i < len()` (solver failures become
     /// `solver_failure` rows with the message in `error`).
     pub fn row(&self, i: u64) -> Row {
