@@ -4,7 +4,9 @@
 //! `cargo run --release -p softlub --example sweep_throughput [N]`
 //! (`... sweep_throughput full [N]`: the full thin-film model instead, see
 //! [`full_model`]; `... sweep_throughput batch [N] [ROUNDS]`: the scalar
-//! driver against the batch integrator, alternating, see [`side_by_side`])
+//! driver against the batch integrator, alternating, see [`side_by_side`];
+//! `... sweep_throughput lanes [N] [ROUNDS]`: the integration alone with 1 to
+//! 8 lanes, see [`lanes`])
 //! runs `N` (default 20000) trajectories with `X_G'(0)` in `[0, 5]`,
 //! `T_end = 50`, `rtol = 1e-8` (`atol = 1e-10`), asymptotic model, Fig. 5
 //! parameters (alpha = pi/4, xi = 1, kappa = 0.1, epsilon = 0.1), once with
@@ -162,6 +164,81 @@ fn side_by_side(n: u64, rounds: usize) {
     println!("rows identical; batch / scalar CPU time {:.3}", mb / ms);
 }
 
+/// The integration alone (no classification, no CSV): the scalar driver
+/// against the batch integrator with 1, 2, 4 and 8 lanes on the jobs of the
+/// sweep, one thread, alternating for `rounds` rounds; every batch run must
+/// equal its scalar run.
+fn lanes(n: u64, rounds: usize) {
+    use softlub::solve::batch::{run_batch, Job};
+    let s = sweep(n, 1e-11);
+    let jobs: Vec<Job> = (0..s.len())
+        .map(|i| {
+            let b = s.setup(i).expect("validated");
+            Job {
+                model: softlub::model::Asymptotic::new(b.params),
+                initial: b.initial,
+                opts: b.opts.clone(),
+            }
+        })
+        .collect();
+    let want: Vec<_> = jobs
+        .iter()
+        .map(|j| softlub::solve::run(&j.model, j.initial, &j.opts))
+        .collect();
+    let evals: usize = want
+        .iter()
+        .map(|r| r.as_ref().map_or(0, |r| r.trajectory.stats.rhs_evals))
+        .sum();
+    println!(
+        "integration only, {n} trajectories, 1 thread, {rounds} alternating rounds, \
+         {:.1} rhs evals/traj",
+        evals as f64 / n as f64
+    );
+    let names = ["scalar", "1 lane", "2 lanes", "4 lanes", "8 lanes"];
+    let mut cpu: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    // SWEEP_VARIANTS=0,4: only the scalar driver and 8 lanes (for profiling)
+    let only: Option<Vec<usize>> = std::env::var("SWEEP_VARIANTS")
+        .ok()
+        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect());
+    for _ in 0..rounds {
+        for (m, times) in cpu.iter_mut().enumerate() {
+            if only.as_ref().is_some_and(|o| !o.contains(&m)) {
+                times.push(f64::NAN);
+                continue;
+            }
+            let c0 = cpu_seconds();
+            let got = match m {
+                0 => jobs
+                    .iter()
+                    .map(|j| softlub::solve::run(&j.model, j.initial, &j.opts))
+                    .collect(),
+                1 => run_batch::<1>(&jobs),
+                2 => run_batch::<2>(&jobs),
+                3 => run_batch::<4>(&jobs),
+                _ => run_batch::<8>(&jobs),
+            };
+            times.push((cpu_seconds() - c0) * 1e6 / n as f64);
+            assert!(got == want, "{} differs from the scalar runs", names[m]);
+        }
+    }
+    let base = {
+        let mut v = cpu[0].clone();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    for (name, v) in names.iter().zip(&mut cpu) {
+        v.sort_by(f64::total_cmp);
+        let m = v[v.len() / 2];
+        println!(
+            "{name:>8}: {m:6.1} us/traj CPU ({:.2e}/min on 2 cores), {:.3} of scalar; \
+             {:.1} ns per rhs eval all-in",
+            2.0 * 60.0 * 1e6 / m,
+            m / base,
+            m * 1e3 * n as f64 / evals as f64
+        );
+    }
+}
+
 /// The full thin-film model on the same sweep (`sweep_throughput full [N]`,
 /// default 600 trajectories, default full-model options). The rows must be
 /// identical between thread counts, and the rows at X_G'(0) = 2.1 and 2.5
@@ -236,6 +313,20 @@ fn full_model(n: u64) {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().nth(1).as_deref() == Some("lanes") {
+        let n = std::env::args()
+            .nth(2)
+            .map(|s| s.parse())
+            .transpose()?
+            .unwrap_or(5_000);
+        let rounds = std::env::args()
+            .nth(3)
+            .map(|s| s.parse())
+            .transpose()?
+            .unwrap_or(3);
+        lanes(n, rounds);
+        return Ok(());
+    }
     if std::env::args().nth(1).as_deref() == Some("batch") {
         let n = std::env::args()
             .nth(2)

@@ -27,7 +27,7 @@ use crate::params::InitialState;
 
 /// Lanes [`run_batch_default`] uses: measured fastest on AVX2 and AVX-512
 /// hardware (BENCHMARKS.md, the Fig. 5 asymptotic sweep).
-pub const DEFAULT_LANES: usize = 4;
+pub const DEFAULT_LANES: usize = 8;
 
 /// One run of a batch: the model, where it starts and how to integrate it.
 #[derive(Debug, Clone, PartialEq)]

@@ -185,7 +185,63 @@ impl<const L: usize> Dop853Lanes<L> {
     /// One trial step in every lane of `active` (each begun with
     /// [`Dop853Lanes::begin`]), never beyond `t_bound`; a stage whose gap is
     /// outside `(lo, hi)` rejects its lane's step.
+    ///
+    /// On x86-64 the same code compiled for AVX-512F or AVX2 runs when the
+    /// processor has them (detected at run time): wider vectors, the same
+    /// operations (no fused multiply-adds are formed), the same bits.
     pub(super) fn round(
+        &mut self,
+        rhs: &AsymptoticLanes<L>,
+        lo: &[f64; L],
+        hi: &[f64; L],
+        active: &[bool; L],
+        t_bound: &[f64; L],
+    ) -> [Round; L] {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if L >= 8 && std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the processor has AVX-512F (checked just above).
+                return unsafe { self.round_avx512(rhs, lo, hi, active, t_bound) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the processor has AVX2 (checked just above).
+                return unsafe { self.round_avx2(rhs, lo, hi, active, t_bound) };
+            }
+        }
+        self.round_generic(rhs, lo, hi, active, t_bound)
+    }
+
+    /// [`Dop853Lanes::round`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn round_avx2(
+        &mut self,
+        rhs: &AsymptoticLanes<L>,
+        lo: &[f64; L],
+        hi: &[f64; L],
+        active: &[bool; L],
+        t_bound: &[f64; L],
+    ) -> [Round; L] {
+        self.round_generic(rhs, lo, hi, active, t_bound)
+    }
+
+    /// [`Dop853Lanes::round`] compiled for AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn round_avx512(
+        &mut self,
+        rhs: &AsymptoticLanes<L>,
+        lo: &[f64; L],
+        hi: &[f64; L],
+        active: &[bool; L],
+        t_bound: &[f64; L],
+    ) -> [Round; L] {
+        self.round_generic(rhs, lo, hi, active, t_bound)
+    }
+
+    /// The body of [`Dop853Lanes::round`], for every instruction set.
+    #[inline(always)]
+    fn round_generic(
         &mut self,
         rhs: &AsymptoticLanes<L>,
         lo: &[f64; L],
