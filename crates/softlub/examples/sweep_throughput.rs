@@ -6,7 +6,8 @@
 //! [`full_model`]; `... sweep_throughput batch [N] [ROUNDS]`: the scalar
 //! driver against the batch integrator, alternating, see [`side_by_side`];
 //! `... sweep_throughput lanes [N] [ROUNDS]`: the integration alone with 1 to
-//! 8 lanes, see [`lanes`])
+//! 8 lanes, see [`lanes`]; `... sweep_throughput rhs`: the right-hand side
+//! alone, see [`rhs_cost`])
 //! runs `N` (default 20000) trajectories with `X_G'(0)` in `[0, 5]`,
 //! `T_end = 50`, `rtol = 1e-8` (`atol = 1e-10`), asymptotic model, Fig. 5
 //! parameters (alpha = pi/4, xi = 1, kappa = 0.1, epsilon = 0.1), once with
@@ -239,6 +240,81 @@ fn lanes(n: u64, rounds: usize) {
     }
 }
 
+/// The right-hand side alone: `Model::derivative` of the Fig. 5 model on
+/// independent states (the calls overlap), and `AsymptoticLanes::<8>` on 8
+/// states at once (baseline x86-64 and, where the processor has it,
+/// AVX-512F); nanoseconds per evaluation (per lane), best of 5.
+fn rhs_cost() {
+    use softlub::model::{Asymptotic, AsymptoticLanes, Model};
+    let m = Asymptotic::new(softlub::Preset::Fig5Fast.case().params);
+    let y0 = [0.8, 0.1, 0.2, -0.3, 1.5, 0.4];
+    let n = 4_000_000usize;
+    let time = |f: &mut dyn FnMut() -> f64| {
+        let mut best = f64::INFINITY;
+        let mut sink = 0.0;
+        for _ in 0..5 {
+            let t0 = Instant::now();
+            sink += f();
+            best = best.min(t0.elapsed().as_secs_f64());
+        }
+        (best, sink)
+    };
+    let (ts, s1) = time(&mut || {
+        // four independent states per iteration, four accumulators
+        let mut acc = [0.0; 4];
+        let mut dy = [0.0; 6];
+        let mut y = [y0; 4];
+        for _ in 0..n / 4 {
+            for (a, y) in acc.iter_mut().zip(&mut y) {
+                y[0] += 1e-9;
+                m.derivative(y, &mut dy);
+                *a += dy[3] + dy[4] + dy[5];
+            }
+        }
+        acc.iter().sum()
+    });
+    let lanes = AsymptoticLanes::<8>::splat(&m);
+    #[inline(always)]
+    fn batch(lanes: &AsymptoticLanes<8>, y0: &[f64; 6], n: usize) -> f64 {
+        let mut acc = [0.0; 8];
+        let mut dy = [[0.0; 8]; 6];
+        let mut y: [[f64; 8]; 6] = std::array::from_fn(|k| [y0[k]; 8]);
+        for _ in 0..n / 8 {
+            for l in 0..8 {
+                y[0][l] += 1e-9;
+            }
+            lanes.derivative(&y, &mut dy);
+            for l in 0..8 {
+                acc[l] += dy[3][l] + dy[4][l] + dy[5][l];
+            }
+        }
+        acc.iter().sum()
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn batch_avx512(lanes: &AsymptoticLanes<8>, y0: &[f64; 6], n: usize) -> f64 {
+        batch(lanes, y0, n)
+    }
+    let (tb, s2) = time(&mut || batch(&lanes, &y0, n));
+    println!(
+        "rhs alone: scalar {:.2} ns/eval; 8 lanes (x86-64 baseline) {:.2} ns/eval (sums {:.3e} {:.3e})",
+        ts * 1e9 / n as f64,
+        tb * 1e9 / n as f64,
+        s1,
+        s2
+    );
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the processor has AVX-512F (checked just above).
+        let (t5, s5) = time(&mut || unsafe { batch_avx512(&lanes, &y0, n) });
+        println!(
+            "rhs alone: 8 lanes (AVX-512F) {:.2} ns/eval (sum {:.3e})",
+            t5 * 1e9 / n as f64,
+            s5
+        );
+    }
+}
+
 /// The full thin-film model on the same sweep (`sweep_throughput full [N]`,
 /// default 600 trajectories, default full-model options). The rows must be
 /// identical between thread counts, and the rows at X_G'(0) = 2.1 and 2.5
@@ -313,6 +389,10 @@ fn full_model(n: u64) {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().nth(1).as_deref() == Some("rhs") {
+        rhs_cost();
+        return Ok(());
+    }
     if std::env::args().nth(1).as_deref() == Some("lanes") {
         let n = std::env::args()
             .nth(2)
