@@ -280,8 +280,8 @@ fn rhs_cost() {
         let mut dy = [[0.0; 8]; 6];
         let mut y: [[f64; 8]; 6] = std::array::from_fn(|k| [y0[k]; 8]);
         for _ in 0..n / 8 {
-            for l in 0..8 {
-                y[0][l] += 1e-9;
+            for d in &mut y[0] {
+                *d += 1e-9;
             }
             lanes.derivative(&y, &mut dy);
             for l in 0..8 {
