@@ -582,4 +582,58 @@ mod tests {
         );
         assert_eq!(row.split(',').count(), RECORD_COLUMNS.len());
     }
+
+    /// The batch path of a sweep gives the records of the scalar one, row
+    /// for row (same classes, stop times, states, counts): Fig. 5 rows
+    /// across the crash threshold (crashes, captures, runs to the end), and
+    /// rows the batch does not take (rigid model, Kelvin-Voigt wall, RADAU5)
+    /// or that cannot run, mixed in.
+    #[test]
+    fn batch_records_equal_the_scalar_records() {
+        let base = crate::sweep::plan::tests::fig5_base();
+        let mut bases: Vec<Base> = (0..=24)
+            .map(|i| {
+                let mut b = base
+                    .with(&[(crate::sweep::Axis::XDot0, 5.0 * i as f64 / 24.0)])
+                    .unwrap();
+                b.opts.t_end = 50.0;
+                b.opts.rtol = 1e-8;
+                b.opts.atol = 1e-10;
+                b
+            })
+            .collect();
+        let mut rigid = bases[3].clone();
+        rigid.model = ModelKind::Rigid;
+        let mut kv = bases[12].clone();
+        kv.full.wall = WallLaw::KelvinVoigt { tau: 0.1 };
+        let mut radau = bases[13].clone();
+        radau.opts.method = crate::solve::Method::Radau5;
+        let mut bad = bases[14].clone();
+        bad.opts.contact_floor = 10.0;
+        for (at, b) in [(2, rigid), (7, kv), (11, radau), (20, bad)] {
+            bases.insert(at, b);
+        }
+        let o = ClassifyOptions::default();
+        let got = evaluate_records(&bases, &o);
+        let want: Vec<_> = bases.iter().map(|b| evaluate_record(b, &o)).collect();
+        assert_eq!(got.len(), want.len());
+        for (i, (g, w)) in got.iter().zip(&want).enumerate() {
+            // (a run that cannot start has no stop time: NaN, never equal)
+            if w.0.t_stop.is_nan() {
+                assert!(g.0.t_stop.is_nan() && g.0.outcome == w.0.outcome && g.1 == w.1);
+            } else {
+                assert_eq!(g, w, "row {i}");
+            }
+            assert_eq!(g.0.csv_fields(g.1.as_ref()), w.0.csv_fields(w.1.as_ref()));
+        }
+        let classes: std::collections::BTreeSet<Outcome> =
+            want.iter().map(|r| r.0.outcome).collect();
+        for c in [
+            Outcome::SingularCrash,
+            Outcome::SingularWhileSliding,
+            Outcome::SolverFailure,
+        ] {
+            assert!(classes.contains(&c), "{c:?} missing: {classes:?}");
+        }
+    }
 }

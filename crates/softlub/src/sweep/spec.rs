@@ -350,4 +350,17 @@ mod tests {
         let back: Definition = serde_json::from_str(&text).unwrap();
         assert_eq!(back.hash(), l1.hash);
     }
+
+    /// Rows computed together (the batch integrator) are the rows computed
+    /// one by one, byte for byte.
+    #[test]
+    fn rows_together_are_the_rows_one_by_one() {
+        let spec = crate::sweep::store::tests::small_spec(37, "");
+        let together: Vec<Vec<u8>> = spec.rows(0..37).iter().map(|r| r.to_csv()).collect();
+        let alone: Vec<Vec<u8>> = (0..37).map(|i| spec.row(i).to_csv()).collect();
+        assert_eq!(together, alone);
+        let part: Vec<Vec<u8>> = spec.rows(5..9).iter().map(|r| r.to_csv()).collect();
+        assert_eq!(part, alone[5..9]);
+        assert!(spec.rows(3..3).is_empty());
+    }
 }
