@@ -72,10 +72,10 @@ fn sweep(n: u64, singular_rtol: f64) -> Sweep {
     Sweep::new(base, vec![axis], None).expect("valid sweep")
 }
 
-/// Every row of `s` on `threads` threads, in blocks of 64 rows; `batch`:
+/// Every row of `s` on `threads` threads, in blocks of `block` rows; `batch`:
 /// each block through the batch integrator ([`evaluate_records`]), else row
 /// by row through the scalar driver ([`evaluate`]).
-fn run_all_with(s: &Sweep, threads: usize, batch: bool) -> Vec<(Record, String)> {
+fn run_all_with(s: &Sweep, threads: usize, batch: bool, block: u64) -> Vec<(Record, String)> {
     let next = AtomicU64::new(0);
     let mut parts: Vec<Vec<(u64, Record, String)>> = Vec::new();
     let o = ClassifyOptions::default();
@@ -85,11 +85,11 @@ fn run_all_with(s: &Sweep, threads: usize, batch: bool) -> Vec<(Record, String)>
                 sc.spawn(|| {
                     let mut out = Vec::new();
                     loop {
-                        let i = next.fetch_add(64, Ordering::Relaxed);
+                        let i = next.fetch_add(block, Ordering::Relaxed);
                         if i >= s.len() {
                             break;
                         }
-                        let rows = i..(i + 64).min(s.len());
+                        let rows = i..(i + block).min(s.len());
                         if batch {
                             let bases: Vec<_> = rows
                                 .clone()
@@ -118,7 +118,7 @@ fn run_all_with(s: &Sweep, threads: usize, batch: bool) -> Vec<(Record, String)>
 }
 
 fn run_all(s: &Sweep, threads: usize) -> Vec<(Record, String)> {
-    run_all_with(s, threads, false)
+    run_all_with(s, threads, false, 64)
 }
 
 /// Scalar driver against the batch integrator on the same sweep, alternating
@@ -131,13 +131,19 @@ fn side_by_side(n: u64, rounds: usize) {
          {rounds} alternating rounds",
         softlub::solve::batch::DEFAULT_LANES
     );
-    let mut cpu: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    // scalar, then the batch with blocks of 64 and 256 rows
+    let variants = [
+        ("scalar", false, 64),
+        ("batch 64", true, 64),
+        ("batch 256", true, 256),
+    ];
+    let mut cpu: Vec<Vec<f64>> = vec![Vec::new(); variants.len()];
     let mut first: Option<Vec<String>> = None;
-    let mut evals = [0.0; 2];
+    let mut evals = [0.0; 3];
     for _ in 0..rounds {
-        for (m, batch) in [false, true].into_iter().enumerate() {
+        for (m, &(_, batch, block)) in variants.iter().enumerate() {
             let c0 = cpu_seconds();
-            let rows = run_all_with(&s, 2, batch);
+            let rows = run_all_with(&s, 2, batch, block);
             cpu[m].push((cpu_seconds() - c0) * 1e6 / n as f64);
             evals[m] = rows.iter().map(|r| r.0.rhs_evals).sum::<usize>() as f64 / n as f64;
             let texts: Vec<String> = rows.into_iter().map(|r| r.1).collect();
@@ -151,18 +157,19 @@ fn side_by_side(n: u64, rounds: usize) {
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     };
-    let (ms, mb) = (median(&mut cpu[0]), median(&mut cpu[1]));
-    for (name, m, all, e) in [
-        ("scalar", ms, &cpu[0], evals[0]),
-        ("batch", mb, &cpu[1], evals[1]),
-    ] {
+    let base = median(&mut cpu[0].clone());
+    for (m, &(name, _, _)) in variants.iter().enumerate() {
+        let med = median(&mut cpu[m]);
         println!(
-            "{name:>6}: CPU {m:.1} us/traj (rounds {all:.1?}) -> {:.2e}/min on 2 cores; \
-             rhs evals {e:.1}/traj",
-            2.0 * 60.0 * 1e6 / m
+            "{name:>9}: CPU {med:.1} us/traj (rounds {:.1?}) -> {:.2e}/min on 2 cores; \
+             rhs evals {:.1}/traj; {:.3} of scalar",
+            cpu[m],
+            2.0 * 60.0 * 1e6 / med,
+            evals[m],
+            med / base
         );
     }
-    println!("rows identical; batch / scalar CPU time {:.3}", mb / ms);
+    println!("rows identical");
 }
 
 /// The integration alone (no classification, no CSV): the scalar driver
