@@ -3,7 +3,11 @@
 //!
 //! `cargo run --release -p softlub --example sweep_throughput [N]`
 //! (`... sweep_throughput full [N]`: the full thin-film model instead, see
-//! [`full_model`])
+//! [`full_model`]; `... sweep_throughput batch [N] [ROUNDS]`: the scalar
+//! driver against the batch integrator, alternating, see [`side_by_side`];
+//! `... sweep_throughput lanes [N] [ROUNDS]`: the integration alone with 1 to
+//! 8 lanes, see [`lanes`]; `... sweep_throughput rhs`: the right-hand side
+//! alone, see [`rhs_cost`])
 //! runs `N` (default 20000) trajectories with `X_G'(0)` in `[0, 5]`,
 //! `T_end = 50`, `rtol = 1e-8` (`atol = 1e-10`), asymptotic model, Fig. 5
 //! parameters (alpha = pi/4, xi = 1, kappa = 0.1, epsilon = 0.1), once with
@@ -18,7 +22,10 @@
 //! each other (same classes, stop times close), so a fast wrong answer does
 //! not pass.
 use softlub::solve::{ModelKind, SolveOptions};
-use softlub::sweep::{evaluate, Axis, Base, GridAxis, Outcome, Record, Sweep, Values};
+use softlub::sweep::{
+    evaluate, evaluate_records, Axis, Base, ClassifyOptions, GridAxis, Outcome, Record, Sweep,
+    Values,
+};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -65,23 +72,38 @@ fn sweep(n: u64, singular_rtol: f64) -> Sweep {
     Sweep::new(base, vec![axis], None).expect("valid sweep")
 }
 
-fn run_all(s: &Sweep, threads: usize) -> Vec<(Record, String)> {
+/// Every row of `s` on `threads` threads, in blocks of `block` rows; `batch`:
+/// each block through the batch integrator ([`evaluate_records`]), else row
+/// by row through the scalar driver ([`evaluate`]).
+fn run_all_with(s: &Sweep, threads: usize, batch: bool, block: u64) -> Vec<(Record, String)> {
     let next = AtomicU64::new(0);
     let mut parts: Vec<Vec<(u64, Record, String)>> = Vec::new();
+    let o = ClassifyOptions::default();
     std::thread::scope(|sc| {
         let hs: Vec<_> = (0..threads)
             .map(|_| {
                 sc.spawn(|| {
                     let mut out = Vec::new();
                     loop {
-                        let i = next.fetch_add(64, Ordering::Relaxed);
+                        let i = next.fetch_add(block, Ordering::Relaxed);
                         if i >= s.len() {
                             break;
                         }
-                        for j in i..(i + 64).min(s.len()) {
-                            let (r, row) =
-                                evaluate(&s.setup(j).expect("validated"), &Default::default());
-                            out.push((j, r, row));
+                        let rows = i..(i + block).min(s.len());
+                        if batch {
+                            let bases: Vec<_> = rows
+                                .clone()
+                                .map(|j| s.setup(j).expect("validated"))
+                                .collect();
+                            for (j, (r, e)) in rows.zip(evaluate_records(&bases, &o)) {
+                                let row = r.csv_fields(e.as_ref());
+                                out.push((j, r, row));
+                            }
+                        } else {
+                            for j in rows {
+                                let (r, row) = evaluate(&s.setup(j).expect("validated"), &o);
+                                out.push((j, r, row));
+                            }
                         }
                     }
                     out
@@ -93,6 +115,211 @@ fn run_all(s: &Sweep, threads: usize) -> Vec<(Record, String)> {
     let mut rows: Vec<_> = parts.into_iter().flatten().collect();
     rows.sort_by_key(|r| r.0);
     rows.into_iter().map(|r| (r.1, r.2)).collect()
+}
+
+fn run_all(s: &Sweep, threads: usize) -> Vec<(Record, String)> {
+    run_all_with(s, threads, false, 64)
+}
+
+/// Scalar driver against the batch integrator on the same sweep, alternating
+/// (`rounds` rounds of scalar then batch, 2 threads): the rows must be
+/// identical; prints the median CPU time per trajectory of each.
+fn side_by_side(n: u64, rounds: usize) {
+    let s = sweep(n, 1e-11);
+    println!(
+        "scalar vs batch ({} lanes), {n} trajectories, singular_rtol 1e-11, 2 threads, \
+         {rounds} alternating rounds",
+        softlub::solve::batch::DEFAULT_LANES
+    );
+    // scalar, then the batch with blocks of 64 and 256 rows
+    let variants = [
+        ("scalar", false, 64),
+        ("batch 64", true, 64),
+        ("batch 256", true, 256),
+    ];
+    let mut cpu: Vec<Vec<f64>> = vec![Vec::new(); variants.len()];
+    let mut first: Option<Vec<String>> = None;
+    let mut evals = [0.0; 3];
+    for _ in 0..rounds {
+        for (m, &(_, batch, block)) in variants.iter().enumerate() {
+            let c0 = cpu_seconds();
+            let rows = run_all_with(&s, 2, batch, block);
+            cpu[m].push((cpu_seconds() - c0) * 1e6 / n as f64);
+            evals[m] = rows.iter().map(|r| r.0.rhs_evals).sum::<usize>() as f64 / n as f64;
+            let texts: Vec<String> = rows.into_iter().map(|r| r.1).collect();
+            match &first {
+                None => first = Some(texts),
+                Some(r) => assert!(r == &texts, "batch rows differ from the scalar rows"),
+            }
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let base = median(&mut cpu[0].clone());
+    for (m, &(name, _, _)) in variants.iter().enumerate() {
+        let med = median(&mut cpu[m]);
+        println!(
+            "{name:>9}: CPU {med:.1} us/traj (rounds {:.1?}) -> {:.2e}/min on 2 cores; \
+             rhs evals {:.1}/traj; {:.3} of scalar",
+            cpu[m],
+            2.0 * 60.0 * 1e6 / med,
+            evals[m],
+            med / base
+        );
+    }
+    println!("rows identical");
+}
+
+/// The integration alone (no classification, no CSV): the scalar driver
+/// against the batch integrator with 1, 2, 4 and 8 lanes on the jobs of the
+/// sweep, one thread, alternating for `rounds` rounds; every batch run must
+/// equal its scalar run.
+fn lanes(n: u64, rounds: usize) {
+    use softlub::solve::batch::{run_batch, Job};
+    let s = sweep(n, 1e-11);
+    let jobs: Vec<Job> = (0..s.len())
+        .map(|i| {
+            let b = s.setup(i).expect("validated");
+            Job {
+                model: softlub::model::Asymptotic::new(b.params),
+                initial: b.initial,
+                opts: b.opts.clone(),
+            }
+        })
+        .collect();
+    let want: Vec<_> = jobs
+        .iter()
+        .map(|j| softlub::solve::run(&j.model, j.initial, &j.opts))
+        .collect();
+    let evals: usize = want
+        .iter()
+        .map(|r| r.as_ref().map_or(0, |r| r.trajectory.stats.rhs_evals))
+        .sum();
+    println!(
+        "integration only, {n} trajectories, 1 thread, {rounds} alternating rounds, \
+         {:.1} rhs evals/traj",
+        evals as f64 / n as f64
+    );
+    let names = ["scalar", "1 lane", "2 lanes", "4 lanes", "8 lanes"];
+    let mut cpu: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    // SWEEP_VARIANTS=0,4: only the scalar driver and 8 lanes (for profiling)
+    let only: Option<Vec<usize>> = std::env::var("SWEEP_VARIANTS")
+        .ok()
+        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect());
+    for _ in 0..rounds {
+        for (m, times) in cpu.iter_mut().enumerate() {
+            if only.as_ref().is_some_and(|o| !o.contains(&m)) {
+                times.push(f64::NAN);
+                continue;
+            }
+            let c0 = cpu_seconds();
+            let got = match m {
+                0 => jobs
+                    .iter()
+                    .map(|j| softlub::solve::run(&j.model, j.initial, &j.opts))
+                    .collect(),
+                1 => run_batch::<1>(&jobs),
+                2 => run_batch::<2>(&jobs),
+                3 => run_batch::<4>(&jobs),
+                _ => run_batch::<8>(&jobs),
+            };
+            times.push((cpu_seconds() - c0) * 1e6 / n as f64);
+            assert!(got == want, "{} differs from the scalar runs", names[m]);
+        }
+    }
+    let base = {
+        let mut v = cpu[0].clone();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    for (name, v) in names.iter().zip(&mut cpu) {
+        v.sort_by(f64::total_cmp);
+        let m = v[v.len() / 2];
+        println!(
+            "{name:>8}: {m:6.1} us/traj CPU ({:.2e}/min on 2 cores), {:.3} of scalar; \
+             {:.1} ns per rhs eval all-in",
+            2.0 * 60.0 * 1e6 / m,
+            m / base,
+            m * 1e3 * n as f64 / evals as f64
+        );
+    }
+}
+
+/// The right-hand side alone: `Model::derivative` of the Fig. 5 model on
+/// independent states (the calls overlap), and `AsymptoticLanes::<8>` on 8
+/// states at once (baseline x86-64 and, where the processor has it,
+/// AVX-512F); nanoseconds per evaluation (per lane), best of 5.
+fn rhs_cost() {
+    use softlub::model::{Asymptotic, AsymptoticLanes, Model};
+    let m = Asymptotic::new(softlub::Preset::Fig5Fast.case().params);
+    let y0 = [0.8, 0.1, 0.2, -0.3, 1.5, 0.4];
+    let n = 4_000_000usize;
+    let time = |f: &mut dyn FnMut() -> f64| {
+        let mut best = f64::INFINITY;
+        let mut sink = 0.0;
+        for _ in 0..5 {
+            let t0 = Instant::now();
+            sink += f();
+            best = best.min(t0.elapsed().as_secs_f64());
+        }
+        (best, sink)
+    };
+    let (ts, s1) = time(&mut || {
+        // four independent states per iteration, four accumulators
+        let mut acc = [0.0; 4];
+        let mut dy = [0.0; 6];
+        let mut y = [y0; 4];
+        for _ in 0..n / 4 {
+            for (a, y) in acc.iter_mut().zip(&mut y) {
+                y[0] += 1e-9;
+                m.derivative(y, &mut dy);
+                *a += dy[3] + dy[4] + dy[5];
+            }
+        }
+        acc.iter().sum()
+    });
+    let lanes = AsymptoticLanes::<8>::splat(&m);
+    #[inline(always)]
+    fn batch(lanes: &AsymptoticLanes<8>, y0: &[f64; 6], n: usize) -> f64 {
+        let mut acc = [0.0; 8];
+        let mut dy = [[0.0; 8]; 6];
+        let mut y: [[f64; 8]; 6] = std::array::from_fn(|k| [y0[k]; 8]);
+        for _ in 0..n / 8 {
+            for d in &mut y[0] {
+                *d += 1e-9;
+            }
+            lanes.derivative(&y, &mut dy);
+            for l in 0..8 {
+                acc[l] += dy[3][l] + dy[4][l] + dy[5][l];
+            }
+        }
+        acc.iter().sum()
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn batch_avx512(lanes: &AsymptoticLanes<8>, y0: &[f64; 6], n: usize) -> f64 {
+        batch(lanes, y0, n)
+    }
+    let (tb, s2) = time(&mut || batch(&lanes, &y0, n));
+    println!(
+        "rhs alone: scalar {:.2} ns/eval; 8 lanes (x86-64 baseline) {:.2} ns/eval (sums {:.3e} {:.3e})",
+        ts * 1e9 / n as f64,
+        tb * 1e9 / n as f64,
+        s1,
+        s2
+    );
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the processor has AVX-512F (checked just above).
+        let (t5, s5) = time(&mut || unsafe { batch_avx512(&lanes, &y0, n) });
+        println!(
+            "rhs alone: 8 lanes (AVX-512F) {:.2} ns/eval (sum {:.3e})",
+            t5 * 1e9 / n as f64,
+            s5
+        );
+    }
 }
 
 /// The full thin-film model on the same sweep (`sweep_throughput full [N]`,
@@ -169,6 +396,38 @@ fn full_model(n: u64) {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().nth(1).as_deref() == Some("rhs") {
+        rhs_cost();
+        return Ok(());
+    }
+    if std::env::args().nth(1).as_deref() == Some("lanes") {
+        let n = std::env::args()
+            .nth(2)
+            .map(|s| s.parse())
+            .transpose()?
+            .unwrap_or(5_000);
+        let rounds = std::env::args()
+            .nth(3)
+            .map(|s| s.parse())
+            .transpose()?
+            .unwrap_or(3);
+        lanes(n, rounds);
+        return Ok(());
+    }
+    if std::env::args().nth(1).as_deref() == Some("batch") {
+        let n = std::env::args()
+            .nth(2)
+            .map(|s| s.parse())
+            .transpose()?
+            .unwrap_or(20_000);
+        let rounds = std::env::args()
+            .nth(3)
+            .map(|s| s.parse())
+            .transpose()?
+            .unwrap_or(5);
+        side_by_side(n, rounds);
+        return Ok(());
+    }
     if std::env::args().nth(1).as_deref() == Some("full") {
         let n = std::env::args()
             .nth(2)

@@ -331,6 +331,56 @@ pub fn evaluate_record(base: &super::Base, o: &ClassifyOptions) -> (Record, Opti
     }
 }
 
+/// [`evaluate_record`] for many points, in order: the points of the
+/// asymptotic model (not on a Kelvin–Voigt wall, with DOP853 or the
+/// automatic method) are integrated together by the batch integrator
+/// ([`crate::solve::batch`]), which gives the same runs bit for bit; the
+/// others one by one.
+pub fn evaluate_records(
+    bases: &[super::Base],
+    o: &ClassifyOptions,
+) -> Vec<(Record, Option<Error>)> {
+    use crate::solve::batch::{run_batch_default, Job};
+    let mut out: Vec<Option<(Record, Option<Error>)>> = vec![None; bases.len()];
+    let mut jobs = Vec::new();
+    let mut at = Vec::new();
+    for (i, b) in bases.iter().enumerate() {
+        if !batchable(b) {
+            out[i] = Some(evaluate_record(b, o));
+            continue;
+        }
+        match b.validate() {
+            Err(e) => out[i] = Some((Record::from_error(&e), Some(e))),
+            Ok(()) => {
+                jobs.push(Job {
+                    model: crate::model::Asymptotic::on(b.params, b.wall_coefficients()),
+                    initial: b.initial,
+                    opts: b.opts.clone(),
+                });
+                at.push(i);
+            }
+        }
+    }
+    for (r, i) in run_batch_default(&jobs).into_iter().zip(at) {
+        let b = &bases[i];
+        out[i] = Some(match r {
+            Ok(r) => (Record::from_run(&r, b.model, &b.full.wall, o), None),
+            Err(e) => (Record::from_error(&e), Some(e)),
+        });
+    }
+    out.into_iter()
+        .zip(bases)
+        .map(|(r, b)| r.unwrap_or_else(|| evaluate_record(b, o)))
+        .collect()
+}
+
+/// Whether the batch integrator takes this point (see [`evaluate_records`]).
+fn batchable(b: &super::Base) -> bool {
+    b.model == ModelKind::Asymptotic
+        && !matches!(b.full.wall, WallLaw::KelvinVoigt { .. })
+        && b.opts.method != crate::solve::Method::Radau5
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -538,5 +588,59 @@ mod tests {
             "{row}"
         );
         assert_eq!(row.split(',').count(), RECORD_COLUMNS.len());
+    }
+
+    /// The batch path of a sweep gives the records of the scalar one, row
+    /// for row (same classes, stop times, states, counts): Fig. 5 rows
+    /// across the crash threshold (crashes, captures, runs to the end), and
+    /// rows the batch does not take (rigid model, Kelvin-Voigt wall, RADAU5)
+    /// or that cannot run, mixed in.
+    #[test]
+    fn batch_records_equal_the_scalar_records() {
+        let base = crate::sweep::plan::tests::fig5_base();
+        let mut bases: Vec<Base> = (0..=24)
+            .map(|i| {
+                let mut b = base
+                    .with(&[(crate::sweep::Axis::XDot0, 5.0 * i as f64 / 24.0)])
+                    .unwrap();
+                b.opts.t_end = 50.0;
+                b.opts.rtol = 1e-8;
+                b.opts.atol = 1e-10;
+                b
+            })
+            .collect();
+        let mut rigid = bases[3].clone();
+        rigid.model = ModelKind::Rigid;
+        let mut kv = bases[12].clone();
+        kv.full.wall = WallLaw::KelvinVoigt { tau: 0.1 };
+        let mut radau = bases[13].clone();
+        radau.opts.method = crate::solve::Method::Radau5;
+        let mut bad = bases[14].clone();
+        bad.opts.contact_floor = 10.0;
+        for (at, b) in [(2, rigid), (7, kv), (11, radau), (20, bad)] {
+            bases.insert(at, b);
+        }
+        let o = ClassifyOptions::default();
+        let got = evaluate_records(&bases, &o);
+        let want: Vec<_> = bases.iter().map(|b| evaluate_record(b, &o)).collect();
+        assert_eq!(got.len(), want.len());
+        for (i, (g, w)) in got.iter().zip(&want).enumerate() {
+            // (a run that cannot start has no stop time: NaN, never equal)
+            if w.0.t_stop.is_nan() {
+                assert!(g.0.t_stop.is_nan() && g.0.outcome == w.0.outcome && g.1 == w.1);
+            } else {
+                assert_eq!(g, w, "row {i}");
+            }
+            assert_eq!(g.0.csv_fields(g.1.as_ref()), w.0.csv_fields(w.1.as_ref()));
+        }
+        let classes: std::collections::BTreeSet<Outcome> =
+            want.iter().map(|r| r.0.outcome).collect();
+        for c in [
+            Outcome::SingularCrash,
+            Outcome::SingularWhileSliding,
+            Outcome::SolverFailure,
+        ] {
+            assert!(classes.contains(&c), "{c:?} missing: {classes:?}");
+        }
     }
 }
