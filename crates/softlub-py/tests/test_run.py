@@ -83,6 +83,20 @@ def test_asymptotic_model_on_other_walls_equals_cli_json(cli, wall):
                             rel_tol=1e-12)
 
 
+def test_deflection_front_is_a_stop_with_its_position(cli):
+    # Fig. 2 on the thin incompressible layer: the deflection forms a front
+    # (docs/wall-laws.md); the stop is data, with the position in s = X - X_G
+    kw = dict(preset="fig2", model="full", wall="incompressible", kappa=0.013333333333333334, t_end=0.3)
+    want = cli("run", "--preset", "fig2", "--model", "full", "--wall", "incompressible",
+               "--kappa", "0.013333333333333334", "--t-end", 0.3, "--json")
+    sol = softlub.run(**kw)
+    assert sol.stop.reason == "deflection_front"
+    assert 0.13 < sol.stop.t < 0.18
+    assert -1.1 < sol.stop.position < -0.95
+    assert_close(sol.stop.to_dict(), want["stop"], rtol=1e-12)
+    assert sol.stop.floor is None
+
+
 @pytest.mark.parametrize("model", ["asymptotic", "rigid", "order-reduced", "full"])
 def test_columns_equal_cli_csv(cli_path, tmp_path, model):
     import subprocess
