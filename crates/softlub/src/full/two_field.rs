@@ -32,8 +32,10 @@ use super::wall::{LocalLaw, RowInput};
 /// [`crate::solve::StopReason::DeflectionFront`]. Smooth deflections stay
 /// far below it (0 in the Kelvin–Voigt and poroelastic runs of
 /// docs/wall-laws.md, at most 0.05 before the front on the incompressible
-/// layer at N = 101); an unresolved front crosses it within a few hundredths
-/// of the front's formation time at every grid size.
+/// layer at N = 101). At the compliance of the paper's figures an unresolved
+/// front crosses it about 0.1 after the front forms, on every grid; a weak
+/// front (a small compliance) later, once the oscillation behind it has
+/// grown.
 pub const FRONT_RATIO: f64 = 0.1;
 
 /// Second derivative in `s` of the rigid pressure (tiltpres).
