@@ -41,6 +41,36 @@ pub const STIFF_STEPS: usize = 15;
 /// Consecutive non-stiff steps that reset the stiff count.
 pub(super) const NONSTIFF_RESET: usize = 6;
 
+/// The stiffness count of [`Method::Auto`]: how many stiff-looking DOP853
+/// steps have been accepted, how many non-stiff ones since, and whether the
+/// switch to RADAU5 is due (shared by [`AutoStepper`] and the batch
+/// integrator, so that both switch at the same step).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(super) struct Stiffness {
+    stiff: usize,
+    nonstiff: usize,
+    /// The switch is due at the start of the next step.
+    pub(super) switch_pending: bool,
+}
+
+impl Stiffness {
+    /// Count an accepted DOP853 step whose stiffness indicator is `h_lambda`.
+    pub(super) fn observe(&mut self, h_lambda: f64) {
+        if h_lambda > STIFF_H_LAMBDA {
+            self.nonstiff = 0;
+            self.stiff += 1;
+            if self.stiff >= STIFF_STEPS {
+                self.switch_pending = true;
+            }
+        } else {
+            self.nonstiff += 1;
+            if self.nonstiff >= NONSTIFF_RESET {
+                self.stiff = 0;
+            }
+        }
+    }
+}
+
 #[derive(Debug, Clone)]
 enum Inner<const N: usize> {
     Dop(Dop853<N>),
@@ -57,9 +87,7 @@ pub struct AutoStepper<const N: usize> {
     atol: f64,
     /// Counters of the retired DOP853 after a switch.
     retired: Counters,
-    stiff: usize,
-    nonstiff: usize,
-    switch_pending: bool,
+    stiffness: Stiffness,
     switched_at: Option<f64>,
 }
 
@@ -86,42 +114,31 @@ impl<const N: usize> AutoStepper<N> {
             rtol,
             atol,
             retired: Counters::default(),
-            stiff: 0,
-            nonstiff: 0,
-            switch_pending: false,
+            stiffness: Stiffness::default(),
             switched_at: None,
         })
     }
 
     /// The stepper that a run integrated with `method` by DOP853 alone would
-    /// be after the steps `d` has taken: the stiffness count `stiff`,
-    /// `nonstiff` and a pending switch as [`AutoStepper::step`] left them
+    /// be after the steps `d` has taken, with the stiffness count they left
     /// (used by the batch integrator to hand a run back to the scalar path).
-    pub(super) fn from_dop853(
-        method: Method,
-        d: Dop853<N>,
-        stiff: usize,
-        nonstiff: usize,
-        switch_pending: bool,
-    ) -> Self {
+    pub(super) fn from_dop853(method: Method, d: Dop853<N>, stiffness: Stiffness) -> Self {
         Self {
             method,
             rtol: d.rtol,
             atol: d.atol,
             inner: Inner::Dop(d),
             retired: Counters::default(),
-            stiff,
-            nonstiff,
-            switch_pending,
+            stiffness,
             switched_at: None,
         }
     }
 
-    /// The DOP853 integrating now, with the stiffness count (`stiff`,
-    /// `nonstiff`), if RADAU5 has not taken over and no switch is pending.
-    pub(super) fn as_dop853(&self) -> Option<(&Dop853<N>, usize, usize)> {
+    /// The DOP853 integrating now, with the stiffness count, if RADAU5 has
+    /// not taken over and no switch is pending.
+    pub(super) fn as_dop853(&self) -> Option<(&Dop853<N>, Stiffness)> {
         match &self.inner {
-            Inner::Dop(d) if !self.switch_pending => Some((d, self.stiff, self.nonstiff)),
+            Inner::Dop(d) if !self.stiffness.switch_pending => Some((d, self.stiffness)),
             _ => None,
         }
     }
@@ -183,8 +200,8 @@ impl<const N: usize> AutoStepper<N> {
         t_bound: f64,
         h_max: f64,
     ) -> Result<()> {
-        if self.switch_pending {
-            self.switch_pending = false;
+        if self.stiffness.switch_pending {
+            self.stiffness.switch_pending = false;
             if let Inner::Dop(d) = &self.inner {
                 let r =
                     Radau5::new(rhs, d.t(), *d.y(), self.rtol, self.atol)?.with_initial_step(d.h());
@@ -197,18 +214,7 @@ impl<const N: usize> AutoStepper<N> {
             Inner::Dop(d) => {
                 d.step(rhs, t_bound, h_max)?;
                 if self.method == Method::Auto {
-                    if d.h_lambda() > STIFF_H_LAMBDA {
-                        self.nonstiff = 0;
-                        self.stiff += 1;
-                        if self.stiff >= STIFF_STEPS {
-                            self.switch_pending = true;
-                        }
-                    } else {
-                        self.nonstiff += 1;
-                        if self.nonstiff >= NONSTIFF_RESET {
-                            self.stiff = 0;
-                        }
-                    }
+                    self.stiffness.observe(d.h_lambda());
                 }
                 Ok(())
             }

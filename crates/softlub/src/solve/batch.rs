@@ -17,7 +17,7 @@
 //! the runs are the same bit for bit, whatever the lane count and the order
 //! in which the lanes are filled.
 
-use super::auto::{AutoStepper, NONSTIFF_RESET, STIFF_H_LAMBDA, STIFF_STEPS};
+use super::auto::{AutoStepper, Stiffness};
 use super::lanes::{Dop853Lanes, Round};
 use super::options::{Method, SolveOptions};
 use super::run::{Driver, Run, Start};
@@ -46,9 +46,7 @@ struct Lane<'a> {
     job: usize,
     driver: Box<Driver<'a, Asymptotic>>,
     method: Method,
-    stiff: usize,
-    nonstiff: usize,
-    switch_pending: bool,
+    stiffness: Stiffness,
     /// A step is begun and not yet accepted.
     in_step: bool,
 }
@@ -81,7 +79,7 @@ pub fn run_batch<const L: usize>(jobs: &[Job]) -> Vec<Result<Run>> {
                         Err(e) => out[j] = Some(Err(e)),
                         Ok(Start::Done(r)) => out[j] = Some(Ok(r)),
                         Ok(Start::Running(driver, ode)) => match ode.as_dop853() {
-                            Some((d, stiff, nonstiff)) => {
+                            Some((d, stiffness)) => {
                                 let ints = ints.get_or_insert_with(|| Dop853Lanes::new(d));
                                 ints.load(l, d);
                                 rhs.get_or_insert_with(|| AsymptoticLanes::splat(&job.model))
@@ -91,9 +89,7 @@ pub fn run_batch<const L: usize>(jobs: &[Job]) -> Vec<Result<Run>> {
                                     job: j,
                                     driver,
                                     method: job.opts.method,
-                                    stiff,
-                                    nonstiff,
-                                    switch_pending: false,
+                                    stiffness,
                                     in_step: false,
                                 });
                             }
@@ -106,7 +102,7 @@ pub fn run_batch<const L: usize>(jobs: &[Job]) -> Vec<Result<Run>> {
                     break;
                 }
                 let ints = ints.as_mut().expect("a lane is filled");
-                if lane.switch_pending {
+                if lane.stiffness.switch_pending {
                     // Stiff: RADAU5 takes over on the scalar path.
                     let Some(lane) = lanes[l].take() else { break };
                     let job = lane.job;
@@ -155,7 +151,7 @@ pub fn run_batch<const L: usize>(jobs: &[Job]) -> Vec<Result<Run>> {
                 Round::Accepted => {
                     lane.in_step = false;
                     if lane.method == Method::Auto {
-                        count_stiffness(lane, ints.h_lambda(l));
+                        lane.stiffness.observe(ints.h_lambda(l));
                     }
                     let (t, y) = (ints.t[l], ints.y(l));
                     if lane.driver.needs_dense(t, &y) {
@@ -163,16 +159,10 @@ pub fn run_batch<const L: usize>(jobs: &[Job]) -> Vec<Result<Run>> {
                             continue;
                         };
                         let job = lane.job;
-                        let (method, stiff, nonstiff, pending) =
-                            (lane.method, lane.stiff, lane.nonstiff, lane.switch_pending);
+                        let (method, stiffness) = (lane.method, lane.stiffness);
                         let mut driver = lane.driver;
-                        let mut ode = AutoStepper::from_dop853(
-                            method,
-                            ints.to_dop853(l),
-                            stiff,
-                            nonstiff,
-                            pending,
-                        );
+                        let mut ode =
+                            AutoStepper::from_dop853(method, ints.to_dop853(l), stiffness);
                         out[job] = Some(match driver.after_step(&mut ode) {
                             Some(r) => r,
                             None => (*driver).run_from(ode),
@@ -199,32 +189,9 @@ pub fn run_batch<const L: usize>(jobs: &[Job]) -> Vec<Result<Run>> {
         .collect()
 }
 
-/// The stiffness count of [`AutoStepper::step`] after an accepted DOP853
-/// step with indicator `h_lambda`.
-fn count_stiffness(lane: &mut Lane<'_>, h_lambda: f64) {
-    if h_lambda > STIFF_H_LAMBDA {
-        lane.nonstiff = 0;
-        lane.stiff += 1;
-        if lane.stiff >= STIFF_STEPS {
-            lane.switch_pending = true;
-        }
-    } else {
-        lane.nonstiff += 1;
-        if lane.nonstiff >= NONSTIFF_RESET {
-            lane.stiff = 0;
-        }
-    }
-}
-
 /// Finish the run of lane `l` on the scalar path from its present state.
 fn hand_over<const L: usize>(lane: Lane<'_>, ints: &Dop853Lanes<L>, l: usize) -> Result<Run> {
-    let ode = AutoStepper::from_dop853(
-        lane.method,
-        ints.to_dop853(l),
-        lane.stiff,
-        lane.nonstiff,
-        lane.switch_pending,
-    );
+    let ode = AutoStepper::from_dop853(lane.method, ints.to_dop853(l), lane.stiffness);
     (*lane.driver).run_from(ode)
 }
 
