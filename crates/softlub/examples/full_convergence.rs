@@ -7,23 +7,15 @@
 //! or Fig. 2 (T = 100), at several grids and tolerances, against the
 //! grid-converged answer (Richardson extrapolation of N = 1601 and 3201 on the
 //! default sinh grid, rtol 1e-9). Cost is this thread's CPU time
-//! (`/proc/thread-self/schedstat`; the machine is shared, wall time is not
-//! meaningful), best of 3.
+//! (`clock_gettime`; the machine is shared, wall time is not meaningful),
+//! best of 3.
 use softlub::full::{self, FullOptions};
 use softlub::solve::{Output, SolveOptions};
 use softlub::{InitialState, Params, Preset};
 
-/// CPU seconds of this thread (Linux), NaN elsewhere.
-fn thread_cpu() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| {
-            s.split_whitespace()
-                .next()
-                .and_then(|x| x.parse::<f64>().ok())
-        })
-        .map_or(f64::NAN, |ns| ns * 1e-9)
-}
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+use cpu_time::thread_seconds as thread_cpu;
 
 struct Case {
     name: String,

@@ -22,39 +22,9 @@ use softlub::full::{self, FullOptions, Grid};
 use softlub::solve::{Output, SolveOptions};
 use softlub::Preset;
 
-/// CPU seconds of this thread: `clock_gettime(CLOCK_THREAD_CPUTIME_ID)`
-/// (nanosecond resolution; `/proc/thread-self/schedstat` advances in whole
-/// scheduler ticks on some kernels, too coarse for a run of a few ms).
-#[cfg(all(target_os = "linux", target_pointer_width = "64"))]
-fn thread_cpu() -> f64 {
-    #[repr(C)]
-    struct Timespec {
-        tv_sec: i64,
-        tv_nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
-    }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    let mut ts = Timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `ts` is a valid, writable timespec (two 64-bit fields on 64-bit
-    // Linux); glibc and musl both export clock_gettime, which std links.
-    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    if rc == 0 {
-        ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
-    } else {
-        f64::NAN
-    }
-}
-
-/// CPU seconds of this thread: not available here (NaN).
-#[cfg(not(all(target_os = "linux", target_pointer_width = "64")))]
-fn thread_cpu() -> f64 {
-    f64::NAN
-}
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+use cpu_time::thread_seconds as thread_cpu;
 
 /// Median of a non-empty slice (mean of the middle two for even lengths).
 fn median(v: &[f64]) -> f64 {

@@ -15,12 +15,12 @@
 //! with the looser `1e-6` a sweep can choose (`[solver] singular_rtol`).
 //!
 //! Besides the wall-clock rate it prints the process CPU time per trajectory
-//! (from `/proc/self/stat`), which is what the rate on an idle machine would
-//! be: the development machine is shared, and wall-clock rates there are
-//! lower. The rows are checked to be identical between thread counts, the
-//! crash count against the threshold (~2.188), and the two tolerances against
-//! each other (same classes, stop times close), so a fast wrong answer does
-//! not pass.
+//! (`clock_gettime(CLOCK_PROCESS_CPUTIME_ID)`, all threads), which is what
+//! the rate on an idle machine would be: the development machine is shared,
+//! and wall-clock rates there are lower. The rows are checked to be
+//! identical between thread counts, the crash count against the threshold
+//! (~2.188), and the two tolerances against each other (same classes, stop
+//! times close), so a fast wrong answer does not pass.
 use softlub::solve::{ModelKind, SolveOptions};
 use softlub::sweep::{
     evaluate, evaluate_records, Axis, Base, ClassifyOptions, GridAxis, Outcome, Record, Sweep,
@@ -29,23 +29,9 @@ use softlub::sweep::{
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-/// Process user + system CPU seconds (Linux), or NaN elsewhere.
-fn cpu_seconds() -> f64 {
-    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
-        return f64::NAN;
-    };
-    // Fields after the command name (which is in parentheses).
-    let rest = &s[s.rfind(')').map_or(0, |i| i + 2)..];
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = |i: usize| {
-        f.get(i)
-            .and_then(|x| x.parse::<f64>().ok())
-            .unwrap_or(f64::NAN)
-    };
-    // utime and stime are fields 14 and 15 of the line (11 and 12 here), in
-    // clock ticks of 1/100 s on Linux.
-    (ticks(11) + ticks(12)) / 100.0
-}
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+use cpu_time::process_seconds as cpu_seconds;
 
 fn sweep(n: u64, singular_rtol: f64) -> Sweep {
     let c = softlub::Preset::Fig5Fast.case();
