@@ -164,9 +164,16 @@ pub(crate) fn integrals_with(
         let (pa, pb) = (p[f], p[f + 1]);
         let hf = face_gap(f);
         ok &= hf > 0.0;
-        out.uz += 0.5 * (pb - pa) * hf + v * grid.d[f] / hf;
+        out.uz += uz_face(pb - pa, hf, v, grid.d[f]);
     }
     ok.then_some(out)
+}
+
+/// The midpoint-rule contribution of one face (width `d`, gap `hf`,
+/// pressure jump `dp`) to `int U_Z|cylinder ds`, `U_Z = P_s H / 2 + V / H`.
+#[inline]
+pub(crate) fn uz_face(dp: f64, hf: f64, v: f64, d: f64) -> f64 {
+    0.5 * dp * hf + v * d / hf
 }
 
 /// Gradients of the three grid integrals with respect to the interior nodal

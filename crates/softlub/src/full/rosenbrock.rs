@@ -81,18 +81,26 @@ const C: [[f64; 5]; 6] = [
 ];
 
 /// LU factors of `A = diag(m) / (h gamma) - J` for an arrowhead `J`.
+///
+/// The border is restricted to its nonzero rows and columns (of the 7, the
+/// pressure rows depend on 4 state columns and 4 border rows depend on the
+/// pressures), and both `T^{-1} B` and `C^T` are stored node-major (`n x K`,
+/// stride `K`), so that the border columns are solved in one interleaved
+/// sweep and the border-row dot products ride along the back substitution.
 #[derive(Debug, Clone)]
 pub(crate) struct ArrowLu {
     n: usize,
-    lo: Vec<f64>,    // sub-diagonal of A's tridiagonal block
-    piv: Vec<f64>,   // Thomas pivots
-    cp: Vec<f64>,    // Thomas modified super-diagonal
-    x: Vec<f64>,     // T^{-1} B, n x K column-major
-    ct: Vec<f64>,    // C of A transposed, n x K row-major (one pass serves all rows)
+    lo: Vec<f64>,    // L's sub-diagonal lo_i / m_{i-1} (0 at i = 0)
+    piv: Vec<f64>,   // inverse pivots 1 / m_i
+    cp: Vec<f64>,    // U's scaled super-diagonal up_i / m_i (0 at i = n - 1)
+    x: Vec<f64>,     // T^{-1} B, n x K node-major: entry j of node i is column cols[j]
+    ct: Vec<f64>,    // C transposed, n x K node-major: entry j of node i is row rows[j]
     s: [f64; K * K], // LU of the Schur complement D - C X
     perm: [usize; K],
     rows: Vec<usize>,      // border rows with a nonzero C row
     cols: Vec<usize>,      // border columns with a nonzero B column
+    col: Vec<f64>,         // one column (two-field laws' border solves)
+    narrow: bool,          // at most 4 nonzero border rows and columns
     blk: Option<BlockTri>, // two-field wall laws: 2 x 2 blocks instead of Thomas
     dense: Option<LawLu>,  // the non-local layer law: dense LU (used when set)
 }
@@ -110,6 +118,8 @@ impl ArrowLu {
             perm: [0; K],
             rows: Vec::with_capacity(K),
             cols: Vec::with_capacity(K),
+            col: Vec::new(),
+            narrow: false,
             blk: None,
             dense: None,
         }
@@ -120,16 +130,9 @@ impl ArrowLu {
         let mut lu = Self::new(nodes * bs);
         if bs == 2 {
             lu.blk = Some(BlockTri::new(nodes));
+            lu.col = vec![0.0; nodes * bs];
         }
         lu
-    }
-
-    /// Solve with the factored field block `T` in place.
-    fn tri_solve(&self, r: &mut [f64]) {
-        match &self.blk {
-            Some(b) => b.solve(r),
-            None => thomas_solve(&self.lo, &self.piv, &self.cp, r),
-        }
     }
 
     /// Factor `diag(mass) * shift - J`. `false` if singular.
@@ -153,23 +156,31 @@ impl ArrowLu {
         self.factor_border(jac, mass, shift)
     }
 
-    /// Thomas factors of the scalar tridiagonal block (one field per node).
-    /// `false` at a zero pivot.
+    /// Thomas factors `T = L U` of the scalar tridiagonal block (one field
+    /// per node), `L` unit lower, `U = diag(m) (I + cp)`. `false` at a zero
+    /// pivot.
     fn factor_thomas(&mut self, jac: &Jac, mass: &[f64], shift: f64) -> bool {
         let n = self.n;
+        let (jlo, jdi, jup) = (&jac.lo[..n], &jac.di[..n], &jac.up[..n]);
+        let (lo, piv, cp, mass) = (
+            &mut self.lo[..n],
+            &mut self.piv[..n],
+            &mut self.cp[..n],
+            &mass[..n],
+        );
+        let (mut prev_cp, mut prev_inv) = (0.0, 0.0);
         for i in 0..n {
-            self.lo[i] = -jac.lo[i];
-            let di = mass[i] * shift - jac.di[i];
-            let m = if i == 0 {
-                di
-            } else {
-                di - self.lo[i] * self.cp[i - 1]
-            };
+            let a_lo = if i == 0 { 0.0 } else { -jlo[i] };
+            let m = mass[i] * shift - jdi[i] - a_lo * prev_cp;
             if !(m.abs() > 1e-300) || !m.is_finite() {
                 return false;
             }
-            self.piv[i] = 1.0 / m;
-            self.cp[i] = -jac.up[i] / m;
+            let inv = 1.0 / m;
+            lo[i] = a_lo * prev_inv;
+            piv[i] = inv;
+            prev_cp = if i + 1 == n { 0.0 } else { -jup[i] * inv };
+            cp[i] = prev_cp;
+            prev_inv = inv;
         }
         true
     }
@@ -177,32 +188,46 @@ impl ArrowLu {
     /// The border: `X = T^{-1} B` and the LU of the Schur complement.
     fn factor_border(&mut self, jac: &Jac, mass: &[f64], shift: f64) -> bool {
         let n = self.n;
-        // X = T^{-1} B with B = -J_Pb (zero columns skipped)
+        // B = -J_Pb and C = -J_bP, restricted to their nonzero columns / rows
+        // (the entries past them stay zero, so the sweeps may run over W >= nc)
+        self.x.fill(0.0);
+        self.ct.fill(0.0);
         self.cols.clear();
         self.rows.clear();
         for k in 0..K {
             let bk = &jac.b[k * n..(k + 1) * n];
             if bk.iter().any(|v| *v != 0.0) {
+                let j = self.cols.len();
                 self.cols.push(k);
-                let col = &mut self.x[k * n..(k + 1) * n];
-                for i in 0..n {
-                    col[i] = -bk[i];
+                for (xi, b) in self.x.chunks_exact_mut(K).zip(bk) {
+                    xi[j] = -b;
                 }
             }
             let ck = &jac.c[k * n..(k + 1) * n];
-            let nonzero = ck.iter().any(|v| *v != 0.0);
-            if nonzero {
+            if ck.iter().any(|v| *v != 0.0) {
+                let j = self.rows.len();
                 self.rows.push(k);
-            }
-            for (ct, c) in self.ct.chunks_exact_mut(K).zip(ck) {
-                ct[k] = if nonzero { -c } else { 0.0 };
+                for (ct, c) in self.ct.chunks_exact_mut(K).zip(ck) {
+                    ct[j] = -c;
+                }
             }
         }
-        for ci in 0..self.cols.len() {
-            let k = self.cols[ci];
-            let mut col = std::mem::take(&mut self.x);
-            self.tri_solve(&mut col[k * n..(k + 1) * n]);
-            self.x = col;
+        let nc = self.cols.len();
+        self.narrow = nc <= 4 && self.rows.len() <= 4;
+        if let Some(b) = &self.blk {
+            for j in 0..nc {
+                for (c, xi) in self.col.iter_mut().zip(self.x.chunks_exact(K)) {
+                    *c = xi[j];
+                }
+                b.solve(&mut self.col);
+                for (c, xi) in self.col.iter().zip(self.x.chunks_exact_mut(K)) {
+                    xi[j] = *c;
+                }
+            }
+        } else if self.narrow {
+            thomas_solve_cols::<4>(&self.lo, &self.piv, &self.cp, &mut self.x);
+        } else {
+            thomas_solve_cols::<K>(&self.lo, &self.piv, &self.cp, &mut self.x);
         }
         // Schur complement S = D - C X with D = shift I - J_bb
         for r in 0..K {
@@ -211,10 +236,14 @@ impl ArrowLu {
                     -jac.d[r * K + k] + if r == k { mass[n + r] * shift } else { 0.0 };
             }
         }
-        for &k in &self.cols {
-            let cx = border_dots(&self.ct, &self.x[k * n..(k + 1) * n]);
-            for &r in &self.rows {
-                self.s[r * K + k] -= cx[r];
+        let cx = if self.narrow {
+            border_products::<4>(&self.ct, &self.x)
+        } else {
+            border_products::<K>(&self.ct, &self.x)
+        };
+        for (jr, &r) in self.rows.iter().enumerate() {
+            for (jc, &k) in self.cols.iter().enumerate() {
+                self.s[r * K + k] -= cx[jr][jc];
             }
         }
         lu_dense(&mut self.s, &mut self.perm)
@@ -228,56 +257,109 @@ impl ArrowLu {
         }
         let n = self.n;
         let (rp, rb) = r.split_at_mut(n);
-        self.tri_solve(rp);
-        let cr = border_dots(&self.ct, rp);
-        for &k in &self.rows {
-            rb[k] -= cr[k];
+        // rp <- T^{-1} rp, with the border-row products C T^{-1} rp
+        let cr = match (&self.blk, self.narrow) {
+            (Some(b), _) => {
+                b.solve(rp);
+                row_dots::<K>(&self.ct, rp)
+            }
+            (None, true) => thomas_solve_dots::<4>(self, rp),
+            (None, false) => thomas_solve_dots::<K>(self, rp),
+        };
+        for (jr, &k) in self.rows.iter().enumerate() {
+            rb[k] -= cr[jr];
         }
         lu_solve(&self.s, &self.perm, rb);
-        for &k in &self.cols {
-            let xcol = &self.x[k * n..(k + 1) * n];
-            let uk = rb[k];
-            for (r, x) in rp.iter_mut().zip(xcol) {
-                *r -= x * uk;
-            }
+        let mut ub = [0.0; K];
+        for (u, &k) in ub.iter_mut().zip(&self.cols) {
+            *u = rb[k];
+        }
+        if self.narrow {
+            sub_columns::<4>(&self.x, &ub, rp);
+        } else {
+            sub_columns::<K>(&self.x, &ub, rp);
         }
     }
 }
 
-/// The K border-row dot products `C v` in one pass over `ct` (`C` transposed,
-/// `n x K` row-major): K independent sums instead of K sequential passes.
-#[inline]
-fn border_dots(ct: &[f64], v: &[f64]) -> [f64; K] {
+/// Tridiagonal solve `T v = r` in place with the Thomas factors of
+/// [`ArrowLu::factor_thomas`], returning the first `W` border-row products
+/// `sum_i ct[i K + j] v_i`, accumulated during the back substitution. Each
+/// recurrence carries one multiply-add from node to node.
+fn thomas_solve_dots<const W: usize>(lu: &ArrowLu, r: &mut [f64]) -> [f64; K] {
+    let n = r.len();
+    let (lo, inv_piv, cp, ct) = (&lu.lo[..n], &lu.piv[..n], &lu.cp[..n], &lu.ct[..n * K]);
+    let mut y = 0.0;
+    for i in 0..n {
+        y = r[i] - lo[i] * y;
+        r[i] = y * inv_piv[i];
+    }
     let mut acc = [0.0; K];
-    for (row, vi) in ct.chunks_exact(K).zip(v) {
-        for r in 0..K {
-            acc[r] += row[r] * vi;
+    let mut x = 0.0;
+    for (i, ci) in ct.chunks_exact(K).enumerate().rev() {
+        x = r[i] - cp[i] * x;
+        r[i] = x;
+        for j in 0..W {
+            acc[j] += ci[j] * x;
         }
     }
     acc
 }
 
-/// `y += a x` (same length).
-#[inline]
-fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
-    for (yv, xv) in y.iter_mut().zip(x) {
-        *yv += a * xv;
+/// The first `W` border-row products `sum_i ct[i K + j] v_i`.
+fn row_dots<const W: usize>(ct: &[f64], v: &[f64]) -> [f64; K] {
+    let mut acc = [0.0; K];
+    for (ci, x) in ct.chunks_exact(K).zip(v) {
+        for j in 0..W {
+            acc[j] += ci[j] * x;
+        }
+    }
+    acc
+}
+
+/// `C X` on the first `W` border rows and columns (node-major `ct`, `x`).
+fn border_products<const W: usize>(ct: &[f64], x: &[f64]) -> [[f64; K]; K] {
+    let mut cx = [[0.0; K]; K];
+    for (ci, xi) in ct.chunks_exact(K).zip(x.chunks_exact(K)) {
+        for r in 0..W {
+            for k in 0..W {
+                cx[r][k] += ci[r] * xi[k];
+            }
+        }
+    }
+    cx
+}
+
+/// `r -= X u` over the first `W` columns of the node-major `x`.
+fn sub_columns<const W: usize>(x: &[f64], u: &[f64; K], r: &mut [f64]) {
+    for (rv, xi) in r.iter_mut().zip(x.chunks_exact(K)) {
+        let mut acc = 0.0;
+        for j in 0..W {
+            acc += xi[j] * u[j];
+        }
+        *rv -= acc;
     }
 }
 
-/// Tridiagonal solve with the Thomas factors (`inv_piv` = inverse pivots).
-fn thomas_solve(lo: &[f64], inv_piv: &[f64], cp: &[f64], r: &mut [f64]) {
-    let n = r.len();
+/// The tridiagonal solve of [`thomas_solve_dots`] for the first `W` columns
+/// of the node-major `x` (stride `K`) at once: the recurrences of the
+/// columns are independent and run interleaved.
+fn thomas_solve_cols<const W: usize>(lo: &[f64], inv_piv: &[f64], cp: &[f64], x: &mut [f64]) {
+    let n = x.len() / K;
     let (lo, inv_piv, cp) = (&lo[..n], &inv_piv[..n], &cp[..n]);
-    let mut prev = r[0] * inv_piv[0];
-    r[0] = prev;
-    for i in 1..n {
-        prev = (r[i] - lo[i] * prev) * inv_piv[i];
-        r[i] = prev;
+    let mut y = [0.0; W];
+    for (i, xi) in x.chunks_exact_mut(K).enumerate() {
+        for j in 0..W {
+            y[j] = xi[j] - lo[i] * y[j];
+            xi[j] = y[j] * inv_piv[i];
+        }
     }
-    for i in (0..n - 1).rev() {
-        prev = r[i] - cp[i] * prev;
-        r[i] = prev;
+    let mut v = [0.0; W];
+    for (i, xi) in x.chunks_exact_mut(K).enumerate().rev() {
+        for j in 0..W {
+            v[j] = xi[j] - cp[i] * v[j];
+            xi[j] = v[j];
+        }
     }
 }
 
@@ -331,13 +413,38 @@ fn lu_solve(a: &[f64; K * K], perm: &[usize; K], b: &mut [f64]) {
     b[..K].copy_from_slice(&x);
 }
 
+/// Stage `i`'s point `zs = z + sum_j a_ij u_j` and `acc = M sum_j (c_ij / h)
+/// u_j` over its `S = i` earlier stages `u`, in one pass.
+fn stage_point<const S: usize>(
+    i: usize,
+    u: &[Vec<f64>],
+    z: &[f64],
+    mass: &[f64],
+    inv_h: f64,
+    zs: &mut [f64],
+    acc: &mut [f64],
+) {
+    let m = z.len();
+    let us: [&[f64]; S] = std::array::from_fn(|j| &u[j][..m]);
+    let (a, c) = (&A[i], &C[i]);
+    let (mass, zs, acc) = (&mass[..m], &mut zs[..m], &mut acc[..m]);
+    for v in 0..m {
+        let (mut zv, mut cv) = (z[v], 0.0);
+        for j in 0..S {
+            zv += a[j] * us[j][v];
+            cv += c[j] * us[j][v];
+        }
+        zs[v] = zv;
+        acc[v] = mass[v] * inv_h * cv;
+    }
+}
+
 /// Work space and statistics of the Rodas4 steps.
 #[derive(Debug, Clone)]
 pub(crate) struct Rodas {
     pub lu: ArrowLu,
     u: [Vec<f64>; 6],
     zs: Vec<f64>,
-    fs: Vec<f64>,
     pub rhs_evals: usize,
 }
 
@@ -355,7 +462,6 @@ impl Rodas {
             lu: ArrowLu::new_blocks(nodes, bs),
             u: std::array::from_fn(|_| vec![0.0; m]),
             zs: vec![0.0; m],
-            fs: vec![0.0; m],
             rhs_evals: 0,
         }
     }
@@ -384,32 +490,32 @@ impl Rodas {
             return None;
         }
         let (z, f0, mass, z_new) = (&z[..m], &f0[..m], &mass[..m], &mut z_new[..m]);
+        let inv_h = 1.0 / h;
         for i in 0..6 {
+            let (done, rest) = self.u.split_at_mut(i);
+            let ui = &mut rest[0][..m];
             if i == 0 {
-                self.fs.copy_from_slice(f0);
+                ui.copy_from_slice(f0);
             } else {
-                // stage point z + sum_j a_ij u_j (one pass per earlier stage)
-                self.zs.copy_from_slice(z);
-                for (j, uj) in self.u[..i].iter().enumerate() {
-                    axpy(A[i][j], uj, &mut self.zs);
+                // stage point z + sum_j a_ij u_j, and M sum_j (c_ij / h) u_j
+                // (in z_new, written last), in one pass over the earlier stages
+                let (zs, zn) = (&mut self.zs[..m], &mut z_new[..m]);
+                match i {
+                    1 => stage_point::<1>(i, done, z, mass, inv_h, zs, zn),
+                    2 => stage_point::<2>(i, done, z, mass, inv_h, zs, zn),
+                    3 => stage_point::<3>(i, done, z, mass, inv_h, zs, zn),
+                    4 => stage_point::<4>(i, done, z, mass, inv_h, zs, zn),
+                    _ => stage_point::<5>(i, done, z, mass, inv_h, zs, zn),
                 }
                 self.rhs_evals += 1;
-                if !rhs(&self.zs, &mut self.fs) {
+                if !rhs(&self.zs, ui) {
                     return None;
                 }
-                // + M sum_j (c_ij / h) u_j, accumulated in z_new (written last)
-                z_new.fill(0.0);
-                for (j, uj) in self.u[..i].iter().enumerate() {
-                    axpy(C[i][j], uj, z_new);
-                }
-                for ((f, mv), acc) in self.fs.iter_mut().zip(mass).zip(z_new.iter()) {
-                    *f += mv * acc / h;
+                for (u, acc) in ui.iter_mut().zip(z_new.iter()) {
+                    *u += acc;
                 }
             }
-            let mut ui = std::mem::take(&mut self.u[i]);
-            ui.copy_from_slice(&self.fs);
-            self.lu.solve(&mut ui);
-            self.u[i] = ui;
+            self.lu.solve(ui);
         }
         let mut err = 0.0;
         let u5 = &self.u[5][..m];

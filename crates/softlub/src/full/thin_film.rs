@@ -26,7 +26,9 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use super::forces::{integral_gradients, integrals, rigid_pressure, tails, Forces, Integrals};
+use super::forces::{
+    integral_gradients, integrals, rigid_pressure, tails, uz_face, Forces, Integrals,
+};
 use super::grid::Grid;
 use super::two_field::TwoWork;
 use super::wall::layer_grid::LayerGrid;
@@ -319,25 +321,47 @@ impl Film {
     /// [`Self::residual`] without the derivatives: one flux value per face,
     /// the gap checked once for all faces (the right-hand-side path).
     fn residual_values(&self, p: &[f64], y: &[f64], r: &mut [f64]) -> Option<[f64; 4]> {
-        let nn = self.grid.len();
+        self.residual_and_integrals(p, y, r).map(|(gb, _)| gb)
+    }
+
+    /// [`Self::residual_values`] and, in the same pass over the faces, the
+    /// drag integrals of [`integrals`] (the same sums in the same order).
+    fn residual_and_integrals(
+        &self,
+        p: &[f64],
+        y: &[f64],
+        r: &mut [f64],
+    ) -> Option<([f64; 4], Integrals)> {
+        let g = &self.grid;
+        let nn = g.len();
         let (delta, dd) = (y[0], y[3]);
         let w = y[5] - y[4];
-        let (p, wts, r) = (&p[..nn], &self.grid.w[..nn], &mut r[..nn - 2]);
+        let v = y[4] + y[5];
+        let (p, wts, s, d, r) = (&p[..nn], &g.w[..nn], &g.s[..nn], &g.d[..nn - 1], &mut r[..nn - 2]);
+        let mut ints = tails(g.half_width(), delta, dd, y[4], y[5]);
+        ints.p += wts[0] * p[0];
+        ints.sp += wts[0] * s[0] * p[0];
         let (mut prev, h0) = self.flux_value(0, p[0], p[1], delta, w);
+        ints.uz += uz_face(p[1] - p[0], h0, v, d[0]);
         let mut ok = h0 > 0.0;
         for i in 1..nn - 1 {
             let (cur, hf) = self.flux_value(i, p[i], p[i + 1], delta, w);
             ok &= hf > 0.0;
             r[i - 1] = -dd * wts[i] - (cur - prev);
+            ints.p += wts[i] * p[i];
+            ints.sp += wts[i] * s[i] * p[i];
+            ints.uz += uz_face(p[i + 1] - p[i], hf, v, d[i]);
             prev = cur;
         }
+        ints.p += wts[nn - 1] * p[nn - 1];
+        ints.sp += wts[nn - 1] * s[nn - 1] * p[nn - 1];
         if !ok {
             return None;
         }
         // the boundary faces again, with their derivatives
         let first = self.flux(0, p[0], p[1], delta, w)?;
         let last = self.flux(nn - 2, p[nn - 2], p[nn - 1], delta, w)?;
-        Some([first.0, last.0, first.2, last.1])
+        Some(([first.0, last.0, first.2, last.1], ints))
     }
 
     /// Accelerations `[Delta'', X_G'', Theta'']` from the drag integrals
@@ -362,10 +386,7 @@ impl Film {
         let n = self.n();
         let y = &z[n..n + 6];
         self.full_pressure(&z[..n], y, pbuf);
-        let Some(gb) = self.residual(pbuf, y, &mut f[..n], None) else {
-            return false;
-        };
-        let Some(ints) = integrals(&self.grid, pbuf, self.kappa, y) else {
+        let Some((gb, ints)) = self.residual_and_integrals(pbuf, y, &mut f[..n]) else {
             return false;
         };
         let a = self.accelerations(&ints);
