@@ -93,6 +93,8 @@ pub(crate) struct ArrowLu {
     lo: Vec<f64>,    // L's sub-diagonal lo_i / m_{i-1} (0 at i = 0)
     piv: Vec<f64>,   // inverse pivots 1 / m_i
     cp: Vec<f64>,    // U's scaled super-diagonal up_i / m_i (0 at i = n - 1)
+    ll: Vec<f64>,    // lo_i lo_{i-1} (two-node forward steps)
+    cc: Vec<f64>,    // cp_i cp_{i+1} (two-node backward steps)
     x: Vec<f64>,     // T^{-1} B, n x K node-major: entry j of node i is column cols[j]
     ct: Vec<f64>,    // C transposed, n x K node-major: entry j of node i is row rows[j]
     s: [f64; K * K], // LU of the Schur complement D - C X
@@ -112,6 +114,8 @@ impl ArrowLu {
             lo: vec![0.0; n],
             piv: vec![0.0; n],
             cp: vec![0.0; n],
+            ll: vec![0.0; n],
+            cc: vec![0.0; n],
             x: vec![0.0; n * K],
             ct: vec![0.0; K * n],
             s: [0.0; K * K],
@@ -182,6 +186,11 @@ impl ArrowLu {
             cp[i] = prev_cp;
             prev_inv = inv;
         }
+        let (ll, cc) = (&mut self.ll[..n], &mut self.cc[..n]);
+        for i in 0..n {
+            ll[i] = if i == 0 { 0.0 } else { lo[i] * lo[i - 1] };
+            cc[i] = if i + 1 == n { 0.0 } else { cp[i] * cp[i + 1] };
+        }
         true
     }
 
@@ -190,8 +199,6 @@ impl ArrowLu {
         let n = self.n;
         // B = -J_Pb and C = -J_bP, restricted to their nonzero columns / rows
         // (the entries past them stay zero, so the sweeps may run over W >= nc)
-        self.x.fill(0.0);
-        self.ct.fill(0.0);
         self.cols.clear();
         self.rows.clear();
         for k in 0..K {
@@ -212,8 +219,13 @@ impl ArrowLu {
                 }
             }
         }
-        let nc = self.cols.len();
-        self.narrow = nc <= 4 && self.rows.len() <= 4;
+        let (nc, nr) = (self.cols.len(), self.rows.len());
+        self.narrow = nc <= 4 && nr <= 4;
+        let w = if self.narrow { 4 } else { K };
+        for (xi, ci) in self.x.chunks_exact_mut(K).zip(self.ct.chunks_exact_mut(K)) {
+            xi[nc.min(w)..w].fill(0.0);
+            ci[nr.min(w)..w].fill(0.0);
+        }
         if let Some(b) = &self.blk {
             for j in 0..nc {
                 for (c, xi) in self.col.iter_mut().zip(self.x.chunks_exact(K)) {
@@ -284,24 +296,56 @@ impl ArrowLu {
 
 /// Tridiagonal solve `T v = r` in place with the Thomas factors of
 /// [`ArrowLu::factor_thomas`], returning the first `W` border-row products
-/// `sum_i ct[i K + j] v_i`, accumulated during the back substitution. Each
-/// recurrence carries one multiply-add from node to node.
+/// `sum_i ct[i K + j] v_i`, accumulated during the back substitution.
+///
+/// Both substitutions advance two nodes per step from the value two nodes
+/// back (`y_{i+1} = r_{i+1} - l_{i+1} r_i + l_{i+1} l_i y_{i-1}`, the
+/// products `ll`, `cc` precomputed), so that the carried dependency is one
+/// multiply-add per two nodes: the recurrence's latency, not its
+/// arithmetic, bounds this solve.
 fn thomas_solve_dots<const W: usize>(lu: &ArrowLu, r: &mut [f64]) -> [f64; K] {
     let n = r.len();
-    let (lo, inv_piv, cp, ct) = (&lu.lo[..n], &lu.piv[..n], &lu.cp[..n], &lu.ct[..n * K]);
-    let mut y = 0.0;
-    for i in 0..n {
-        y = r[i] - lo[i] * y;
-        r[i] = y * inv_piv[i];
+    let (lo, inv_piv, cp) = (&lu.lo[..n], &lu.piv[..n], &lu.cp[..n]);
+    let (ll, cc, ct) = (&lu.ll[..n], &lu.cc[..n], &lu.ct[..n * K]);
+    let mut y = 0.0; // y_{i-1}
+    for q in 0..n / 2 {
+        let i = 2 * q;
+        let (r0, r1) = (r[i], r[i + 1]);
+        let a = r0 - lo[i] * y;
+        let b = (r1 - lo[i + 1] * r0) + ll[i + 1] * y;
+        r[i] = a * inv_piv[i];
+        r[i + 1] = b * inv_piv[i + 1];
+        y = b;
     }
-    let mut acc = [0.0; K];
-    let mut x = 0.0;
-    for (i, ci) in ct.chunks_exact(K).enumerate().rev() {
-        x = r[i] - cp[i] * x;
-        r[i] = x;
+    if n % 2 == 1 {
+        r[n - 1] = (r[n - 1] - lo[n - 1] * y) * inv_piv[n - 1];
+    }
+    let (mut acc, mut acc2) = ([0.0; K], [0.0; K]);
+    let mut x = 0.0; // x_{i}
+    let mut i = n;
+    if n % 2 == 1 {
+        x = r[n - 1];
         for j in 0..W {
-            acc[j] += ci[j] * x;
+            acc[j] += ct[(n - 1) * K + j] * x;
         }
+        i = n - 1;
+    }
+    while i >= 2 {
+        let (r1, r0) = (r[i - 1], r[i - 2]);
+        let a = r1 - cp[i - 1] * x;
+        let b = (r0 - cp[i - 2] * r1) + cc[i - 2] * x;
+        r[i - 1] = a;
+        r[i - 2] = b;
+        let (ca, cb) = (&ct[(i - 1) * K..(i - 1) * K + W], &ct[(i - 2) * K..(i - 2) * K + W]);
+        for j in 0..W {
+            acc[j] += ca[j] * a;
+            acc2[j] += cb[j] * b;
+        }
+        x = b;
+        i -= 2;
+    }
+    for j in 0..W {
+        acc[j] += acc2[j];
     }
     acc
 }
