@@ -424,8 +424,14 @@ pub fn run(
     while ti < targets.len() {
         crate::solve::cancel::check()?;
         if need_jac {
-            let f_ok = f0_ready || ctx.rhs(&z, &mut f0);
-            if !f_ok || !film.jacobian(&z, &mut jac, &mut jw) {
+            // F(z) comes with the Jacobian unless the dense output already has it
+            let ok = if f0_ready {
+                film.jacobian(&z, &mut jac, &mut jw)
+            } else {
+                ctx.rhs_evals += 1;
+                film.jacobian_and_rhs(&z, &mut jac, &mut jw, &mut f0, &mut ctx.pbuf)
+            };
+            if !ok {
                 // cannot evaluate at an accepted state: should not happen
                 let mg = gmin(&z, &mut pbuf);
                 let pmax = max_pressure(&film, &z);
@@ -438,7 +444,6 @@ pub fn run(
                 break;
             }
             stats.jac_evals += 1;
-            ctx.rhs_evals += 1;
             need_jac = false;
             f0_ready = false;
         }

@@ -389,7 +389,16 @@ impl Film {
         let Some((gb, ints)) = self.residual_and_integrals(pbuf, y, &mut f[..n]) else {
             return false;
         };
-        let a = self.accelerations(&ints);
+        self.border_rhs(y, &ints, &gb, f)
+    }
+
+    /// The border rows of `F` (kinematics, accelerations, `Q' = G_{1/2} -
+    /// G_{N-3/2}`) from the integrals and the boundary fluxes `gb` of
+    /// [`Self::residual`], the pressure rows already in `f`; `false` if a
+    /// value of `f` is not finite.
+    fn border_rhs(&self, y: &[f64], ints: &Integrals, gb: &[f64; 4], f: &mut [f64]) -> bool {
+        let n = self.n();
+        let a = self.accelerations(ints);
         f[n] = y[3];
         f[n + 1] = y[4];
         f[n + 2] = y[5];
@@ -398,6 +407,32 @@ impl Film {
         f[n + 5] = a[2];
         f[n + 6] = gb[0] - gb[1];
         f.iter().all(|v| v.is_finite())
+    }
+
+    /// [`Self::jacobian`] and the right-hand side `F(z)` of [`Self::rhs`]
+    /// together (one-field: the pressure rows come from the Jacobian's
+    /// residual pass, the same numbers). `false` if either failed.
+    pub fn jacobian_and_rhs(
+        &self,
+        z: &[f64],
+        jac: &mut Jac,
+        work: &mut JacWork,
+        f: &mut [f64],
+        pbuf: &mut Vec<f64>,
+    ) -> bool {
+        if work.two.is_some() {
+            return self.rhs(z, f, pbuf) && self.jacobian(z, jac, work);
+        }
+        if !self.jacobian(z, jac, work) {
+            return false;
+        }
+        let n = self.n();
+        let y = &z[n..n + 6];
+        let Some(ints) = integrals(&self.grid, &work.p, self.kappa, y) else {
+            return false;
+        };
+        f[..n].copy_from_slice(&work.f1[..n]);
+        self.border_rhs(y, &ints, &work.gb, f)
     }
 
     /// Jacobian of `F` at `z`, analytic (the O(1) far-field tails by central
@@ -418,6 +453,7 @@ impl Film {
         ) else {
             return false;
         };
+        work.gb = gb;
         // dense rows: accelerations and Q
         integral_gradients(
             &self.grid,
@@ -441,7 +477,7 @@ impl Film {
         }
         jac.c[6 * n] = gb[2];
         jac.c[6 * n + n - 1] = -gb[3];
-        self.state_columns(&work.p, y, jac);
+        self.state_columns(&work.p, y, jac, &mut work.prim_b);
         for i in 0..n {
             jac.b[6 * n + i] = 0.0;
         }
@@ -455,7 +491,7 @@ impl Film {
     /// pressure rows depend on `Delta` (through `H`), `Delta'`, and
     /// `W = Theta' - X_G'`; the boundary pressures (tiltpres) on `Delta`,
     /// `Delta'`, `W`; the drag integrals also on `V = X_G' + Theta'`.
-    fn state_columns(&self, p: &[f64], y: &[f64], jac: &mut Jac) {
+    fn state_columns(&self, p: &[f64], y: &[f64], jac: &mut Jac, prim_b: &mut Vec<[f64; 4]>) {
         let n = self.n();
         let nn = n + 2;
         let g = &self.grid;
@@ -473,20 +509,19 @@ impl Film {
         let (b0, b1) = (bnd(-l), bnd(l));
         // face quantities
         let face = |f: usize| {
-            let d = g.d[f];
-            let sf = g.sf[f];
+            let r12d = g.r12d[f]; // 1 / (12 d)
             let (pa, pb) = (p[f], p[f + 1]);
-            let hf = delta + sf * sf + 0.5 * k * (pa + pb);
+            let hf = delta + g.sf2[f] + 0.5 * k * (pa + pb);
             let dp = pb - pa;
-            let gd = -0.25 * hf * hf * dp / d + 0.5 * w; // dG/dDelta
+            let h2dp = hf * hf * dp * r12d;
+            let gd = -3.0 * h2dp + 0.5 * w; // dG/dDelta
             let gw = 0.5 * hf; // dG/dW
-            let common = -0.125 * k * hf * hf * dp / d + 0.25 * w * k;
-            let dga = common + hf * hf * hf / (12.0 * d);
-            let dgb = common - hf * hf * hf / (12.0 * d);
-            (hf, dp, gd, gw, dga, dgb)
+            let common = -1.5 * k * h2dp + 0.25 * w * k;
+            let h3 = hf * hf * hf * r12d;
+            (hf, dp, gd, gw, common + h3, common - h3)
         };
         // residual rows
-        let mut prim_b = [[0.0; 4]; 0].to_vec();
+        prim_b.clear();
         prim_b.resize(n, [0.0; 4]);
         let mut prev = face(0);
         let first = prev;
@@ -575,10 +610,20 @@ impl Film {
         jac.d[3] = 1.0;
         jac.d[K + 4] = 1.0;
         jac.d[2 * K + 5] = 1.0;
+        // the pressure rows have no V component: b = (Delta, 0, 0, Delta', -W, W)
+        let (b0, rest) = jac.b.split_at_mut(n);
+        let (b12, rest) = rest.split_at_mut(2 * n);
+        let (b3, rest) = rest.split_at_mut(n);
+        let (b4, b5) = rest.split_at_mut(n);
+        b12.fill(0.0);
+        for (i, pr) in prim_b.iter().enumerate() {
+            debug_assert_eq!(pr[3], 0.0);
+            b0[i] = pr[0];
+            b3[i] = pr[1];
+            b4[i] = -pr[2];
+            b5[i] = pr[2];
+        }
         for (col, c) in combos.iter().enumerate() {
-            for i in 0..n {
-                jac.b[col * n + i] = (0..4).map(|q| c[q] * prim_b[i][q]).sum();
-            }
             for r in 0..3 {
                 jac.d[(3 + r) * K + col] = (0..4).map(|q| c[q] * a4[q][r]).sum();
             }
@@ -628,6 +673,8 @@ impl Film {
 #[derive(Debug, Clone)]
 pub(crate) struct JacWork {
     p: Vec<f64>,
+    gb: [f64; 4],
+    prim_b: Vec<[f64; 4]>,
     f1: Vec<f64>,
     gp: Vec<f64>,
     gsp: Vec<f64>,
@@ -641,6 +688,8 @@ impl JacWork {
         Self {
             two: (film.fields() == 2).then(|| TwoWork::new(film.dim())),
             p: Vec::with_capacity(n + 2),
+            gb: [0.0; 4],
+            prim_b: Vec::with_capacity(n),
             f1: vec![0.0; n + K],
             gp: vec![0.0; n],
             gsp: vec![0.0; n],
