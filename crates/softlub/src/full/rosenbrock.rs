@@ -336,7 +336,10 @@ fn thomas_solve_dots<const W: usize>(lu: &ArrowLu, r: &mut [f64]) -> [f64; K] {
         let b = (r0 - cp[i - 2] * r1) + cc[i - 2] * x;
         r[i - 1] = a;
         r[i - 2] = b;
-        let (ca, cb) = (&ct[(i - 1) * K..(i - 1) * K + W], &ct[(i - 2) * K..(i - 2) * K + W]);
+        let (ca, cb) = (
+            &ct[(i - 1) * K..(i - 1) * K + W],
+            &ct[(i - 2) * K..(i - 2) * K + W],
+        );
         for j in 0..W {
             acc[j] += ca[j] * a;
             acc2[j] += cb[j] * b;

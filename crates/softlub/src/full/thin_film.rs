@@ -337,7 +337,13 @@ impl Film {
         let (delta, dd) = (y[0], y[3]);
         let w = y[5] - y[4];
         let v = y[4] + y[5];
-        let (p, wts, s, d, r) = (&p[..nn], &g.w[..nn], &g.s[..nn], &g.d[..nn - 1], &mut r[..nn - 2]);
+        let (p, wts, s, d, r) = (
+            &p[..nn],
+            &g.w[..nn],
+            &g.s[..nn],
+            &g.d[..nn - 1],
+            &mut r[..nn - 2],
+        );
         let mut ints = tails(g.half_width(), delta, dd, y[4], y[5]);
         ints.p += wts[0] * p[0];
         ints.sp += wts[0] * s[0] * p[0];
