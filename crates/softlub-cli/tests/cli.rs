@@ -1,4 +1,4 @@
-//! The command-line contract of `softlub run` and `softlub predict` (issue 2).
+//! The command-line contract of `softlub run` and `softlub predict`.
 
 mod common;
 use common::{fails, json, softlub};

@@ -1,4 +1,4 @@
-//! `softlub figures` and `softlub run --plot` end to end (issue 3).
+//! `softlub figures` and `softlub run --plot` end to end.
 
 use std::path::Path;
 use std::process::Command;

@@ -1,4 +1,4 @@
-//! `softlub sweep`, `merge` and `threshold` from the outside (issue 5).
+//! `softlub sweep`, `merge` and `threshold` from the outside.
 
 mod common;
 use common::*;
@@ -527,8 +527,8 @@ fn fig6_reversal_is_flagged_beside_its_stop_class() {
     assert_eq!(rows[0][13], "");
 }
 
-/// Sweeps take the full thin-film model too (issue 6: "`--model full` for
-/// `softlub run` (and sweeps)"). Without the expansion in kappa both Fig. 5
+/// Sweeps take the full thin-film model too (`--model full`, as `softlub
+/// run` does). Without the expansion in kappa both Fig. 5
 /// speeds, on either side of U_c, slide to the full model's own terminal
 /// state (Delta ≈ 0.2433, X_G' ≈ 1.6432, docs/full-model.md): no transition.
 #[test]

@@ -1,4 +1,4 @@
-//! Benchmarks over the paper's figure presets (issue 7):
+//! Benchmarks over the paper's figure presets:
 //! `cargo bench -p softlub --bench presets`.
 //!
 //! Every benchmark checks its result inside the timed loop, so a fast wrong

@@ -1,4 +1,4 @@
-//! Sweep benchmarks (issue 5): `cargo bench -p softlub --bench sweep`.
+//! Sweep benchmarks: `cargo bench -p softlub --bench sweep`.
 //!
 //! The Fig. 5 setup (alpha = pi/4, xi = 1, kappa = epsilon = 0.1), T_end = 50,
 //! rtol = 1e-8, atol = 1e-10: one crash (X_G'(0) = 2.1), one capture while

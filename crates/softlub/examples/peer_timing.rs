@@ -1,4 +1,4 @@
-//! softlub's side of the peer comparison (`bench/peers/run`, issue 7).
+//! softlub's side of the peer comparison (`bench/peers/run`).
 //!
 //! ```text
 //! cargo run --release --example peer_timing -- \

@@ -1,4 +1,4 @@
-//! Sweep throughput on the Fig. 5 setup (issue 5 benchmark): trajectories per
+//! Sweep throughput on the Fig. 5 setup (benchmark): trajectories per
 //! second with 1 and 2 threads, and per-trajectory statistics.
 //!
 //! `cargo run --release -p softlub --example sweep_throughput [N]`

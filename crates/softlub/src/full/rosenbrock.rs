@@ -1,10 +1,10 @@
 //! A Rodas4 Rosenbrock integrator for `M z' = F(z)` (diagonal `M`, possibly
 //! singular), with an O(N) bordered-tridiagonal ("arrowhead") LU.
 //!
-//! Why our own and not diffsol's BDF: the session that built this had about
-//! two hours; the arrowhead structure (tridiagonal pressure block plus a
-//! 7-wide dense border) is solved exactly by a Schur complement in `O(N K^2)`,
-//! which no general sparse LU beats; and Rodas4 is L-stable, stiffly accurate
+//! Why our own and not a general BDF code (diffsol's, for instance): the
+//! arrowhead structure (tridiagonal pressure block plus a 7-wide dense
+//! border) is solved exactly by a Schur complement in `O(N K^2)`, which no
+//! general sparse LU beats; and Rodas4 is L-stable, stiffly accurate
 //! and handles the `kappa = 0` index-1 DAE with the same code. Coefficients:
 //! Hairer & Wanner, *Solving ODEs II* (1996), `rodas.f` (METH = 1), in the
 //! transformed form `(M / (h gamma) - J) u_i = F(z + sum a_ij u_j) + M sum (c_ij / h) u_j`,

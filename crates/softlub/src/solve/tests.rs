@@ -1,4 +1,4 @@
-//! Behaviour of the driver on the paper's cases (issue 2's minimum tests).
+//! Behaviour of the driver on the paper's cases.
 //! Each reference number cites the paper, a closed form or a documented
 //! independent computation.
 
