@@ -134,6 +134,44 @@ pub(crate) fn tails(l: f64, delta: f64, delta_dot: f64, x_dot: f64, theta_dot: f
     }
 }
 
+/// The running sums of the grid integrals: the tails, then the trapezoid
+/// rule over the nodes for `int P` and `int s P`, the midpoint rule over
+/// the faces for `int U_Z|cylinder` ([`uz_face`]). Shared by
+/// [`integrals_with`] and the right-hand side's fused pass over the faces,
+/// so that both add the same terms in the same order.
+pub(crate) struct IntegralSums {
+    out: Integrals,
+    v: f64,
+}
+
+impl IntegralSums {
+    /// The tails of `y = [Delta, X_G, Theta, Delta', X_G', Theta']` on `grid`.
+    pub(crate) fn new(grid: &Grid, y: &[f64]) -> Self {
+        Self {
+            out: tails(grid.half_width(), y[0], y[3], y[4], y[5]),
+            v: y[4] + y[5],
+        }
+    }
+
+    /// Node `i` with pressure `p`.
+    #[inline]
+    pub(crate) fn node(&mut self, grid: &Grid, i: usize, p: f64) {
+        self.out.p += grid.w[i] * p;
+        self.out.sp += grid.w[i] * grid.s[i] * p;
+    }
+
+    /// Face `f` with pressure jump `dp` and gap `hf`.
+    #[inline]
+    pub(crate) fn face(&mut self, grid: &Grid, f: usize, dp: f64, hf: f64) {
+        self.out.uz += uz_face(dp, hf, self.v, grid.d[f]);
+    }
+
+    /// The integrals.
+    pub(crate) fn finish(self) -> Integrals {
+        self.out
+    }
+}
+
 /// The integrals on the grid (with tails), for the full nodal pressure `p`
 /// (boundary nodes included) and `y = [Delta, X_G, Theta, Delta', X_G', Theta']`.
 /// `None` if the gap is not positive somewhere.
@@ -152,27 +190,23 @@ pub(crate) fn integrals_with(
     y: &[f64],
     face_gap: impl Fn(usize) -> f64,
 ) -> Option<Integrals> {
-    let (delta, dd, xd, td) = (y[0], y[3], y[4], y[5]);
-    let v = xd + td;
-    let mut out = tails(grid.half_width(), delta, dd, xd, td);
-    for i in 0..grid.len() {
-        out.p += grid.w[i] * p[i];
-        out.sp += grid.w[i] * grid.s[i] * p[i];
+    let mut sums = IntegralSums::new(grid, y);
+    for (i, &pi) in p[..grid.len()].iter().enumerate() {
+        sums.node(grid, i, pi);
     }
     let mut ok = true;
     for f in 0..grid.d.len() {
-        let (pa, pb) = (p[f], p[f + 1]);
         let hf = face_gap(f);
         ok &= hf > 0.0;
-        out.uz += uz_face(pb - pa, hf, v, grid.d[f]);
+        sums.face(grid, f, p[f + 1] - p[f], hf);
     }
-    ok.then_some(out)
+    ok.then(|| sums.finish())
 }
 
 /// The midpoint-rule contribution of one face (width `d`, gap `hf`,
 /// pressure jump `dp`) to `int U_Z|cylinder ds`, `U_Z = P_s H / 2 + V / H`.
 #[inline]
-pub(crate) fn uz_face(dp: f64, hf: f64, v: f64, d: f64) -> f64 {
+fn uz_face(dp: f64, hf: f64, v: f64, d: f64) -> f64 {
     0.5 * dp * hf + v * d / hf
 }
 

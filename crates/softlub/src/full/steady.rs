@@ -43,7 +43,7 @@ pub(crate) fn newton_pressure(film: &Film, y: &[f64], p: &mut [f64]) -> Option<u
     let scale: f64 = 1.0 + y[3].abs() + (y[4] - y[5]).abs();
     for it in 0..60 {
         film.full_pressure(p, y, &mut full);
-        film.residual(&full, y, &mut r, Some((&mut lo, &mut di, &mut up)))?;
+        film.residual(&full, y, &mut r, (&mut lo, &mut di, &mut up))?;
         // Newton: J dp = -r, Thomas
         let mut cp = vec![0.0; n];
         let mut piv = vec![0.0; n];

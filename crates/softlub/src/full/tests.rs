@@ -588,7 +588,7 @@ fn far_field_treatment_matters_at_l40() {
     let mut full = vec![0.0; n + 2];
     let mut r = vec![0.0; n];
     let (mut lo, mut di, mut up) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    film.residual(&full, &y, &mut r, Some((&mut lo, &mut di, &mut up)))
+    film.residual(&full, &y, &mut r, (&mut lo, &mut di, &mut up))
         .unwrap();
     let mut x: Vec<f64> = r.iter().map(|v| -v).collect();
     let mut cp = vec![0.0; n];

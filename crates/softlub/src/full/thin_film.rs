@@ -27,7 +27,7 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use super::forces::{
-    integral_gradients, integrals, rigid_pressure, tails, uz_face, Forces, Integrals,
+    integral_gradients, integrals, rigid_pressure, tails, Forces, IntegralSums, Integrals,
 };
 use super::grid::Grid;
 use super::two_field::TwoWork;
@@ -286,46 +286,39 @@ impl Film {
     }
 
     /// Finite-volume residuals `R_i` (right-hand side of the pressure rows) for
-    /// the full nodal pressure `p` and state `y`; optionally the tridiagonal
-    /// derivatives with respect to the interior pressures. Returns the two
-    /// boundary face fluxes `(G_{1/2}, G_{N-3/2})` and their derivatives with
-    /// respect to the adjacent interior pressures, or `None` if `H <= 0`.
+    /// the full nodal pressure `p` and state `y`, and their tridiagonal
+    /// derivatives `tri = (lo, di, up)` with respect to the interior
+    /// pressures. Returns the two boundary face fluxes `(G_{1/2}, G_{N-3/2})`
+    /// and their derivatives with respect to the adjacent interior pressures,
+    /// or `None` if `H <= 0`.
     pub fn residual(
         &self,
         p: &[f64],
         y: &[f64],
         r: &mut [f64],
-        mut tri: Option<(&mut [f64], &mut [f64], &mut [f64])>,
+        tri: (&mut [f64], &mut [f64], &mut [f64]),
     ) -> Option<[f64; 4]> {
         let nn = self.grid.len();
         let (delta, dd) = (y[0], y[3]);
         let w = y[5] - y[4];
-        if tri.is_none() {
-            return self.residual_values(p, y, r);
-        }
+        let (lo, di, up) = tri;
         let mut prev = self.flux(0, p[0], p[1], delta, w)?;
         let first = prev;
         for i in 1..nn - 1 {
             let cur = self.flux(i, p[i], p[i + 1], delta, w)?;
             r[i - 1] = -dd * self.grid.w[i] - (cur.0 - prev.0);
-            if let Some((lo, di, up)) = tri.as_mut() {
-                lo[i - 1] = prev.1;
-                di[i - 1] = -cur.1 + prev.2;
-                up[i - 1] = -cur.2;
-            }
+            lo[i - 1] = prev.1;
+            di[i - 1] = -cur.1 + prev.2;
+            up[i - 1] = -cur.2;
             prev = cur;
         }
         Some([first.0, prev.0, first.2, prev.1])
     }
 
-    /// [`Self::residual`] without the derivatives: one flux value per face,
-    /// the gap checked once for all faces (the right-hand-side path).
-    fn residual_values(&self, p: &[f64], y: &[f64], r: &mut [f64]) -> Option<[f64; 4]> {
-        self.residual_and_integrals(p, y, r).map(|(gb, _)| gb)
-    }
-
-    /// [`Self::residual_values`] and, in the same pass over the faces, the
-    /// drag integrals of [`integrals`] (the same sums in the same order).
+    /// [`Self::residual`] without the derivatives (one flux value per face,
+    /// the gap checked once for all faces) and, in the same pass, the drag
+    /// integrals of [`integrals`] (the same sums in the same order): the
+    /// right-hand-side path.
     fn residual_and_integrals(
         &self,
         p: &[f64],
@@ -336,38 +329,28 @@ impl Film {
         let nn = g.len();
         let (delta, dd) = (y[0], y[3]);
         let w = y[5] - y[4];
-        let v = y[4] + y[5];
-        let (p, wts, s, d, r) = (
-            &p[..nn],
-            &g.w[..nn],
-            &g.s[..nn],
-            &g.d[..nn - 1],
-            &mut r[..nn - 2],
-        );
-        let mut ints = tails(g.half_width(), delta, dd, y[4], y[5]);
-        ints.p += wts[0] * p[0];
-        ints.sp += wts[0] * s[0] * p[0];
+        let (p, wts, r) = (&p[..nn], &g.w[..nn], &mut r[..nn - 2]);
+        let mut ints = IntegralSums::new(g, y);
+        ints.node(g, 0, p[0]);
         let (mut prev, h0) = self.flux_value(0, p[0], p[1], delta, w);
-        ints.uz += uz_face(p[1] - p[0], h0, v, d[0]);
+        ints.face(g, 0, p[1] - p[0], h0);
         let mut ok = h0 > 0.0;
         for i in 1..nn - 1 {
             let (cur, hf) = self.flux_value(i, p[i], p[i + 1], delta, w);
             ok &= hf > 0.0;
             r[i - 1] = -dd * wts[i] - (cur - prev);
-            ints.p += wts[i] * p[i];
-            ints.sp += wts[i] * s[i] * p[i];
-            ints.uz += uz_face(p[i + 1] - p[i], hf, v, d[i]);
+            ints.node(g, i, p[i]);
+            ints.face(g, i, p[i + 1] - p[i], hf);
             prev = cur;
         }
-        ints.p += wts[nn - 1] * p[nn - 1];
-        ints.sp += wts[nn - 1] * s[nn - 1] * p[nn - 1];
+        ints.node(g, nn - 1, p[nn - 1]);
         if !ok {
             return None;
         }
         // the boundary faces again, with their derivatives
         let first = self.flux(0, p[0], p[1], delta, w)?;
         let last = self.flux(nn - 2, p[nn - 2], p[nn - 1], delta, w)?;
-        Some(([first.0, last.0, first.2, last.1], ints))
+        Some(([first.0, last.0, first.2, last.1], ints.finish()))
     }
 
     /// Accelerations `[Delta'', X_G'', Theta'']` from the drag integrals
@@ -455,7 +438,7 @@ impl Film {
             &work.p,
             y,
             &mut work.f1[..n],
-            Some((&mut jac.lo, &mut jac.di, &mut jac.up)),
+            (&mut jac.lo, &mut jac.di, &mut jac.up),
         ) else {
             return false;
         };
