@@ -256,25 +256,35 @@ def test_long_calls_release_the_gil():
     # the longest pause of this loop is much shorter than the solve.
     import time
 
-    # About a second of work (the full model on a fine grid).
-    p = softlub.Problem(preset="fig2", model="full", t_end=5.0, n_grid=8001)
-    box = {}
+    def solve_beside_a_loop(t_end):
+        # The full model on a fine grid in a thread; this thread spins and
+        # records its longest pause.
+        p = softlub.Problem(preset="fig2", model="full", t_end=t_end, n_grid=8001)
+        box = {}
 
-    def work():
-        t0 = time.perf_counter()
-        box["sol"] = p.solve()
-        box["seconds"] = time.perf_counter() - t0
+        def work():
+            t0 = time.perf_counter()
+            box["sol"] = p.solve()
+            box["seconds"] = time.perf_counter() - t0
 
-    th = threading.Thread(target=work)
-    th.start()
-    last = time.perf_counter()
-    longest = 0.0
-    while th.is_alive():
-        now = time.perf_counter()
-        longest = max(longest, now - last)
-        last = now
-    th.join()
-    assert box["sol"].stop.reason == "end_time"
-    assert box["seconds"] > 0.2, "solve too short to tell"
+        th = threading.Thread(target=work)
+        th.start()
+        last = time.perf_counter()
+        longest = 0.0
+        while th.is_alive():
+            now = time.perf_counter()
+            longest = max(longest, now - last)
+            last = now
+        th.join()
+        assert box["sol"].stop.reason == "end_time"
+        return longest, box
+
+    # Long enough to tell on a fast machine too: lengthen the run until the
+    # solve takes at least 0.3 s (Fig. 2 runs to T = 100).
+    for t_end in (5.0, 20.0, 80.0):
+        longest, box = solve_beside_a_loop(t_end)
+        if box["seconds"] > 0.3:
+            break
+    assert box["seconds"] > 0.3, "solve too short to tell"
     # Holding the GIL, the loop would pause for the whole solve.
     assert longest < 0.5 * box["seconds"], (longest, box["seconds"])
