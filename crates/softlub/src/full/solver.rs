@@ -148,10 +148,7 @@ fn initial_fields(film: &Film, ip: InitialPressure, z: &mut [f64]) -> Result<()>
     };
     let mut p = vec![0.0; nb];
     if ip == InitialPressure::QuasiStatic {
-        let mut rigid = film.clone();
-        rigid.kappa = 0.0;
-        rigid.wall = super::WallLaw::Winkler;
-        newton_pressure(&rigid, &z[n..n + 6], &mut p).ok_or(fail.clone())?;
+        rigid_pressure(film, &z[n..n + 6], &mut p)?;
     }
     let mut zf = vec![0.0; n];
     for i in 0..nb {
@@ -176,9 +173,33 @@ fn initial_fields(film: &Film, ip: InitialPressure, z: &mut [f64]) -> Result<()>
 /// its (physically instantaneous) relaxation: a fifth of the steps of a
 /// Fig. 5 run for a change of 1e-6 in its result, a quarter of Fig. 2's for
 /// 5e-4 in `Delta(100)` (docs/full-model.md).
-fn field_atol(fields: &[f64], rtol: f64, atol: f64) -> f64 {
-    let pmax = fields.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+///
+/// `p_scale` is a floor of that size: the largest rigid quasi-static
+/// pressure of the initial velocities ([`rigid_pressure`]), the pressure an
+/// undeformed start builds up towards. Without it the tolerance of a field
+/// that starts at zero grows with the field itself, and the first steps
+/// grow only geometrically (about 1.5x per step from the initial 1e-5):
+/// the floor saves 30 % of the steps of a Fig. 5 run and a quarter of
+/// Fig. 7's, for changes well inside their time-integration error
+/// (docs/full-model.md). Starts from rest have `p_scale = 0`.
+fn field_atol(fields: &[f64], rtol: f64, atol: f64, p_scale: f64) -> f64 {
+    let pmax = fields.iter().fold(p_scale, |a, v| a.max(v.abs()));
     atol.max(rtol * pmax)
+}
+
+/// The rigid quasi-static pressure (tiltpres on the grid: the film equation
+/// at `kappa = 0`) of the rigid-body state `y`, the field's nodes of `film`.
+fn rigid_pressure(film: &Film, y: &[f64], p: &mut [f64]) -> Result<()> {
+    let mut rigid = film.clone();
+    rigid.kappa = 0.0;
+    rigid.wall = super::WallLaw::Winkler;
+    newton_pressure(&rigid, y, p)
+        .map(|_| ())
+        .ok_or(Error::NoConvergence {
+            what: "quasi-static initial pressure",
+            iterations: 60,
+            parameter: 0.0,
+        })
 }
 
 /// Integrate the full model from `initial` to `opts.t_end` or an event.
@@ -219,14 +240,8 @@ pub fn run(
     if film.fields() == 2 {
         initial_fields(&film, full.initial_pressure, &mut z)?;
     } else if params.kappa() == 0.0 || full.initial_pressure == InitialPressure::QuasiStatic {
-        let mut rigid = film.clone();
-        rigid.kappa = 0.0;
         let mut p = vec![0.0; n];
-        newton_pressure(&rigid, &z[n..n + 6], &mut p).ok_or(Error::NoConvergence {
-            what: "quasi-static initial pressure",
-            iterations: 60,
-            parameter: 0.0,
-        })?;
+        rigid_pressure(&film, &z[n..n + 6], &mut p)?;
         z[..n].copy_from_slice(&p);
     }
     if params.kappa() == 0.0 {
@@ -240,6 +255,15 @@ pub fn run(
         z[..n].copy_from_slice(&p);
     }
 
+    // the floor of the field tolerance (field_atol); without it if the
+    // rigid pressure cannot be computed (the run then starts with smaller steps)
+    let p_scale = if film.fields() == 1 {
+        let mut p = vec![0.0; n];
+        rigid_pressure(&film, &z[n..n + 6], &mut p)
+            .map_or(0.0, |()| p.iter().fold(0.0f64, |a, v| a.max(v.abs())))
+    } else {
+        0.0
+    };
     {
         let mut pb = Vec::with_capacity(n + 2);
         let g0 = film.gap_and_deflection(&z, &mut pb).0;
@@ -450,7 +474,7 @@ pub fn run(
         // two-field laws: the deflection is much smaller than the pressure
         // (d ~ kappa P), so one field-relative tolerance would not resolve it
         let atol_field = if film.fields() == 1 {
-            field_atol(&z[..n], rtol, atol)
+            field_atol(&z[..n], rtol, atol, p_scale)
         } else {
             atol
         };

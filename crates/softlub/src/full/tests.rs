@@ -996,3 +996,37 @@ fn impossible_initial_pressure_is_rejected() {
     let fo = FullOptions::default();
     assert!(run(&p, InitialState::new(s).unwrap(), &opts, &fo).is_ok());
 }
+
+/// The field tolerance's floor (the rigid pressure of the initial velocities)
+/// lets an undeformed start take large first steps without losing accuracy:
+/// Fig. 5 to T = 0.1 at the defaults (21 steps; 49 without the floor, whose
+/// steps grew about 1.5x each from 1e-5) agrees with an rtol 1e-10 run of
+/// the same grid to 1e-7.
+#[test]
+fn undeformed_start_is_not_resolved_from_zero_pressure() {
+    let case = crate::Preset::Fig5Fast.case();
+    let opts = SolveOptions {
+        t_end: 0.1,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    let default = run(&case.params, case.initial, &opts, &FullOptions::default()).unwrap();
+    let tight = FullOptions {
+        rtol: Some(1e-10),
+        atol: Some(1e-12),
+        ..FullOptions::default()
+    };
+    let reference = run(&case.params, case.initial, &opts, &tight).unwrap();
+    let (a, b) = (
+        default.trajectory.stop.state,
+        reference.trajectory.stop.state,
+    );
+    for (x, y) in a.to_array().iter().zip(b.to_array()) {
+        assert!((x - y).abs() <= 1e-7 * y.abs().max(1.0), "{a:?} vs {b:?}");
+    }
+    assert!(
+        default.trajectory.stats.steps <= 30,
+        "{:?}",
+        default.trajectory.stats
+    );
+}
