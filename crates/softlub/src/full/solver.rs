@@ -188,7 +188,8 @@ fn field_atol(fields: &[f64], rtol: f64, atol: f64, p_scale: f64) -> f64 {
 }
 
 /// The rigid quasi-static pressure (tiltpres on the grid: the film equation
-/// at `kappa = 0`) of the rigid-body state `y`, the field's nodes of `film`.
+/// at `kappa = 0`) of the rigid-body state `y`, at the interior nodes of
+/// `film`'s grid.
 fn rigid_pressure(film: &Film, y: &[f64], p: &mut [f64]) -> Result<()> {
     let mut rigid = film.clone();
     rigid.kappa = 0.0;
@@ -237,12 +238,22 @@ pub fn run(
     let s0 = initial.state();
     let mut z = vec![0.0; m];
     z[n..n + 6].copy_from_slice(&s0.to_array());
+    let mut p_scale = 0.0;
     if film.fields() == 2 {
         initial_fields(&film, full.initial_pressure, &mut z)?;
-    } else if params.kappa() == 0.0 || full.initial_pressure == InitialPressure::QuasiStatic {
+    } else {
+        // the rigid quasi-static pressure: the quasi-static start, and the
+        // floor of the field tolerance (field_atol; none if it cannot be
+        // computed for an undeformed start, which then takes smaller steps)
         let mut p = vec![0.0; n];
-        rigid_pressure(&film, &z[n..n + 6], &mut p)?;
-        z[..n].copy_from_slice(&p);
+        let rigid = rigid_pressure(&film, &z[n..n + 6], &mut p);
+        if rigid.is_ok() {
+            p_scale = p.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        }
+        if params.kappa() == 0.0 || full.initial_pressure == InitialPressure::QuasiStatic {
+            rigid?;
+            z[..n].copy_from_slice(&p);
+        }
     }
     if params.kappa() == 0.0 {
         // consistent algebraic pressure of the DAE (kappa = 0)
@@ -255,15 +266,6 @@ pub fn run(
         z[..n].copy_from_slice(&p);
     }
 
-    // the floor of the field tolerance (field_atol); without it if the
-    // rigid pressure cannot be computed (the run then starts with smaller steps)
-    let p_scale = if film.fields() == 1 {
-        let mut p = vec![0.0; n];
-        rigid_pressure(&film, &z[n..n + 6], &mut p)
-            .map_or(0.0, |()| p.iter().fold(0.0f64, |a, v| a.max(v.abs())))
-    } else {
-        0.0
-    };
     {
         let mut pb = Vec::with_capacity(n + 2);
         let g0 = film.gap_and_deflection(&z, &mut pb).0;
