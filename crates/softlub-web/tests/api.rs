@@ -411,19 +411,17 @@ async fn requests_over_each_work_limit_name_the_limit_and_flag() {
     assert_error(&v, Some("axes"), "--max-sweep-points");
 }
 
+/// The run takes seconds (`long_run`), so the 1 ms limit passes first however
+/// fast the machine and however late the runtime's timer fires (a Fig. 7
+/// full-model run of about 3 ms once finished before a starved timer did).
 #[tokio::test]
 async fn over_the_time_limit_is_503_naming_the_flag() {
     let app = app_with(Limits {
         time_limit: Duration::from_millis(1),
+        max_n_grid: LONG_RUN_GRID,
         ..Limits::default()
     });
-    let (s, v) = call(
-        &app,
-        "POST",
-        "/api/run",
-        json!({"preset": "fig7", "model": "full"}),
-    )
-    .await;
+    let (s, v) = call(&app, "POST", "/api/run", long_run()).await;
     assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE, "{v}");
     assert_eq!(v["error"]["limit"], "time_limit");
     assert_error(&v, None, "--time-limit");
