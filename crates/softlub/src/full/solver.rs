@@ -132,7 +132,7 @@ fn snapshot(film: &Film, t: f64, z: &[f64], pbuf: &mut Vec<f64>) -> Snapshot {
 fn max_pressure(film: &Film, z: &[f64]) -> f64 {
     let (mut p, mut h) = (Vec::new(), Vec::new());
     film.profiles(z, &mut p, &mut h);
-    p.iter().map(|v| v.abs()).fold(0.0, f64::max)
+    max_abs(&p)
 }
 
 /// Initial fields of a two-field wall law: the pressure is zero or the rigid
@@ -183,8 +183,12 @@ fn initial_fields(film: &Film, ip: InitialPressure, z: &mut [f64]) -> Result<()>
 /// Fig. 7's, for changes well inside their time-integration error
 /// (docs/full-model.md). Starts from rest have `p_scale = 0`.
 fn field_atol(fields: &[f64], rtol: f64, atol: f64, p_scale: f64) -> f64 {
-    let pmax = fields.iter().fold(p_scale, |a, v| a.max(v.abs()));
-    atol.max(rtol * pmax)
+    atol.max(rtol * max_abs(fields).max(p_scale))
+}
+
+/// `max_i |v_i|` (0 for an empty slice).
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
 }
 
 /// The rigid quasi-static pressure (tiltpres on the grid: the film equation
@@ -248,7 +252,7 @@ pub fn run(
         let mut p = vec![0.0; n];
         let rigid = rigid_pressure(&film, &z[n..n + 6], &mut p);
         if rigid.is_ok() {
-            p_scale = p.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            p_scale = max_abs(&p);
         }
         if params.kappa() == 0.0 || full.initial_pressure == InitialPressure::QuasiStatic {
             rigid?;
