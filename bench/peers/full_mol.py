@@ -415,7 +415,7 @@ def main():
         if p in chosen:
             c = chosen[p]
             tc = c["time"]
-            say("| %s | %d | rtol 1e-4 (field atol rtol max(max\\|P\\|, rigid P at t = 0)) | %.1e | %d / %d / %d | "
+            say("| %s | %d | rtol 1e-4 (field atol rtol max(max\\|P\\|, rigid P of the initial or the terminal velocities at t = 0), Q not in the error norm) | %.1e | %d / %d / %d | "
                 "%s | %.1e | %d / %d (%d) / %d / %d | %s (%.0f %%) | %s | **%.0fx** |" % (
                     p, a.n_grid, soft_err[p], s["steps"], s["rhs_evals"], s["jac_evals"],
                     "%g (atol %g)" % (c["rtol"], c["atol"]), c["err"], c["steps"], c["calls"], c["columns"], c["njev"],

@@ -518,6 +518,16 @@ impl Rodas {
     /// norm (absolute tolerance `atol_field` for the field unknowns, the first
     /// `n` components, `atol` for the border), or `None` if the matrix was
     /// singular or a stage left the domain.
+    ///
+    /// The last unknown, the integrated boundary inflow `Q`, is not in the
+    /// norm. It is a diagnostic (nothing depends on it), and the step keeps
+    /// the volume balance `V(z) - V(0) - Q = 0`, a linear invariant that a
+    /// Rosenbrock method with the exact Jacobian conserves to round-off. So
+    /// its error is a weighted sum of the errors of the field and of `Delta`,
+    /// which the norm already holds. Judged against its own size instead, a
+    /// `Q` that starts at zero had a tolerance that shrank with it, and it set
+    /// the step size over the first dozen steps of a run: the step could only
+    /// grow with the time elapsed.
     #[allow(clippy::too_many_arguments)]
     pub fn step(
         &mut self,
@@ -569,12 +579,15 @@ impl Rodas {
         let nf = self.lu.n;
         for v in 0..m {
             z_new[v] = self.zs[v] + u5[v];
+        }
+        // every unknown but Q, the last
+        for v in 0..m - 1 {
             let a = if v < nf { atol_field } else { atol };
             let sc = a + rtol * z[v].abs().max(z_new[v].abs());
             let e = u5[v] / sc;
             err += e * e;
         }
-        let err = (err / m as f64).sqrt();
+        let err = (err / (m - 1) as f64).sqrt();
         if err.is_finite() && z_new.iter().all(|v| v.is_finite()) {
             Some(err)
         } else {
@@ -630,6 +643,59 @@ mod tests {
 #[cfg(test)]
 mod order_tests {
     use super::*;
+
+    /// The error norm of a step leaves out the last unknown (`Q`): on an
+    /// uncoupled system, making that component 1e3 times faster changes the
+    /// state but not the norm, while the same change to another border
+    /// unknown or to a field unknown raises it more than tenfold.
+    #[test]
+    fn q_is_not_in_the_error_norm() {
+        let n = 3;
+        let m = n + K;
+        // one step of z' = -c z^2, optionally with one rate raised 1e3-fold
+        let step = |fast: Option<usize>| -> (f64, Vec<f64>) {
+            let mut c: Vec<f64> = (0..m).map(|i| 0.5 + 0.3 * i as f64).collect();
+            if let Some(k) = fast {
+                c[k] *= 1e3;
+            }
+            let z = vec![1.0; m];
+            let cc = c.clone();
+            let mut rhs = move |z: &[f64], f: &mut [f64]| {
+                for i in 0..z.len() {
+                    f[i] = -cc[i] * z[i] * z[i];
+                }
+                true
+            };
+            let mut f0 = vec![0.0; m];
+            rhs(&z, &mut f0);
+            let mut jac = Jac::zeros(n);
+            for i in 0..n {
+                jac.di[i] = -2.0 * c[i];
+            }
+            for r in 0..K {
+                jac.d[r * K + r] = -2.0 * c[n + r];
+            }
+            let mut zn = vec![0.0; m];
+            let mass = vec![1.0; m];
+            let err = Rodas::new(n)
+                .step(
+                    &mut rhs, &z, &f0, &jac, &mass, 0.1, 1e-6, 1e-6, 1e-6, &mut zn,
+                )
+                .unwrap();
+            (err, zn)
+        };
+        let (err, z) = step(None);
+        let (err_q, z_q) = step(Some(m - 1));
+        assert_eq!(err_q, err);
+        assert!(
+            (z_q[m - 1] - z[m - 1]).abs() > 1e-3,
+            "Q is still integrated"
+        );
+        for k in [0, m - 2] {
+            let (err_k, _) = step(Some(k));
+            assert!(err_k > 10.0 * err, "unknown {k}: {err_k} vs {err}");
+        }
+    }
 
     /// Fixed-step Rodas4 on `z_i' = -c_i z_i^2` (nonlinear, exact solution
     /// `z_i = z_i0 / (1 + c_i z_i0 t)`) converges at fourth order.

@@ -10,6 +10,7 @@ use super::steady::newton_pressure;
 use super::thin_film::{Film, JacWork};
 use super::{FullOptions, InitialPressure};
 use crate::error::{Error, Result};
+use crate::model::Rigid;
 use crate::params::{InitialState, Params, State};
 use crate::solve::{
     Diagnostics, ModelKind, Output, Sample, SolveOptions, Stats, Stop, StopReason, Trajectory,
@@ -176,12 +177,14 @@ fn initial_fields(film: &Film, ip: InitialPressure, z: &mut [f64]) -> Result<()>
 ///
 /// `p_scale` is a floor of that size: the largest rigid quasi-static
 /// pressure of the initial velocities ([`rigid_pressure`]), the pressure an
-/// undeformed start builds up towards. Without it the tolerance of a field
-/// that starts at zero grows with the field itself, and the first steps
-/// grow only geometrically (about 1.5x per step from the initial 1e-5):
-/// the floor saves 30 % of the steps of a Fig. 5 run and a quarter of
-/// Fig. 7's, for changes well inside their time-integration error
-/// (docs/full-model.md). Starts from rest have `p_scale = 0`.
+/// undeformed start builds up towards, or of the terminal velocities at the
+/// initial gap ([`weight_bearing_pressure`]), the pressure a start from rest
+/// builds up towards. Without it the tolerance of a field that starts at zero
+/// grows with the field itself, and the first steps grow only geometrically
+/// (about 1.5x per step from the initial 1e-5). With the floor and with `Q`
+/// out of the error norm ([`Rodas::step`]) a Fig. 5 run takes 64 steps where
+/// it took 98 without either, Fig. 4 15 where it took 27, for changes well
+/// inside their time-integration error (docs/full-model.md).
 fn field_atol(fields: &[f64], rtol: f64, atol: f64, p_scale: f64) -> f64 {
     atol.max(rtol * max_abs(fields).max(p_scale))
 }
@@ -189,6 +192,35 @@ fn field_atol(fields: &[f64], rtol: f64, atol: f64, p_scale: f64) -> f64 {
 /// `max_i |v_i|` (0 for an empty slice).
 fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
+}
+
+/// The largest rigid quasi-static pressure the weight of the cylinder builds
+/// over a run of length `t_end` from the rigid-body state `y`: that of the
+/// rigid terminal velocities at the initial gap ([`Rigid::terminal_velocities`],
+/// where the rigid drag bears the weight), each capped by the speed free
+/// fall reaches in `t_end`. The scale of the field of a start from rest,
+/// whose initial velocities give none (0 where the gap is not positive or
+/// the pressure cannot be computed).
+fn weight_bearing_pressure(film: &Film, params: &Params, y: &[f64], t_end: f64) -> f64 {
+    let delta = y[0];
+    if !(delta > 0.0) {
+        return 0.0;
+    }
+    let rigid = Rigid::new(*params);
+    let (v, g) = (
+        rigid.terminal_velocities(delta),
+        rigid.accelerations_at_rest(delta),
+    );
+    let mut yt = [delta, y[1], y[2], 0.0, 0.0, 0.0];
+    for i in 0..3 {
+        let cap = g[i].abs() * t_end;
+        yt[3 + i] = v[i].max(-cap).min(cap);
+    }
+    let mut p = vec![0.0; film.n()];
+    match rigid_pressure(film, &yt, &mut p) {
+        Ok(()) => max_abs(&p),
+        Err(_) => 0.0,
+    }
 }
 
 /// The rigid quasi-static pressure (tiltpres on the grid: the film equation
@@ -246,13 +278,18 @@ pub fn run(
     if film.fields() == 2 {
         initial_fields(&film, full.initial_pressure, &mut z)?;
     } else {
-        // the rigid quasi-static pressure: the quasi-static start, and the
-        // floor of the field tolerance (field_atol; none if it cannot be
-        // computed for an undeformed start, which then takes smaller steps)
+        // the rigid quasi-static pressure: the quasi-static start, and with
+        // the weight-bearing one the floor of the field tolerance (field_atol;
+        // none if it cannot be computed, the run then takes smaller steps)
         let mut p = vec![0.0; n];
         let rigid = rigid_pressure(&film, &z[n..n + 6], &mut p);
         if rigid.is_ok() {
-            p_scale = max_abs(&p);
+            p_scale = max_abs(&p).max(weight_bearing_pressure(
+                &film,
+                params,
+                &z[n..n + 6],
+                opts.t_end,
+            ));
         }
         if params.kappa() == 0.0 || full.initial_pressure == InitialPressure::QuasiStatic {
             rigid?;

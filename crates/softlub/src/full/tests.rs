@@ -997,36 +997,43 @@ fn impossible_initial_pressure_is_rejected() {
     assert!(run(&p, InitialState::new(s).unwrap(), &opts, &fo).is_ok());
 }
 
-/// The field tolerance's floor (the rigid pressure of the initial velocities)
-/// lets an undeformed start take large first steps without losing accuracy:
-/// Fig. 5 to T = 0.1 at the defaults (21 steps; 49 without the floor, whose
-/// steps grew about 1.5x each from 1e-5) agrees with an rtol 1e-10 run of
-/// the same grid to 1e-7.
+/// The first steps of a run are not resolved from zero: the field's
+/// tolerance has a floor (the rigid pressure of the initial velocities, or of
+/// the terminal velocities for a start from rest), and `Q`, which starts at
+/// zero, is not in the error norm. Fig. 5 (an undeformed start, sliding) and
+/// Fig. 4 (a start from rest) to T = 0.1 at the defaults agree with rtol-1e-10
+/// runs on the same grid to 1e-7 (measured: 1.8e-8, 1.6e-8), in at most
+/// 25 and 12 steps (measured: 19 and 9; 49 and 19 with neither, the steps
+/// growing about 1.5x each from 1e-5).
 #[test]
-fn undeformed_start_is_not_resolved_from_zero_pressure() {
-    let case = crate::Preset::Fig5Fast.case();
-    let opts = SolveOptions {
-        t_end: 0.1,
-        output: Output::EndsOnly,
-        ..SolveOptions::default()
-    };
-    let default = run(&case.params, case.initial, &opts, &FullOptions::default()).unwrap();
-    let tight = FullOptions {
-        rtol: Some(1e-10),
-        atol: Some(1e-12),
-        ..FullOptions::default()
-    };
-    let reference = run(&case.params, case.initial, &opts, &tight).unwrap();
-    let (a, b) = (
-        default.trajectory.stop.state,
-        reference.trajectory.stop.state,
-    );
-    for (x, y) in a.to_array().iter().zip(b.to_array()) {
-        assert!((x - y).abs() <= 1e-7 * y.abs().max(1.0), "{a:?} vs {b:?}");
+fn first_steps_are_not_resolved_from_zero() {
+    for (preset, max_steps) in [(crate::Preset::Fig5Fast, 25), (crate::Preset::Fig4, 12)] {
+        let case = preset.case();
+        let opts = SolveOptions {
+            t_end: 0.1,
+            output: Output::EndsOnly,
+            ..SolveOptions::default()
+        };
+        let default = run(&case.params, case.initial, &opts, &FullOptions::default()).unwrap();
+        let tight = FullOptions {
+            rtol: Some(1e-10),
+            atol: Some(1e-12),
+            ..FullOptions::default()
+        };
+        let reference = run(&case.params, case.initial, &opts, &tight).unwrap();
+        let (a, b) = (
+            default.trajectory.stop.state,
+            reference.trajectory.stop.state,
+        );
+        let mut worst = 0.0f64;
+        for (x, y) in a.to_array().iter().zip(b.to_array()) {
+            worst = worst.max((x - y).abs() / y.abs().max(1.0));
+        }
+        assert!(worst <= 1e-7, "{preset:?}: {a:?} vs {b:?}");
+        assert!(
+            default.trajectory.stats.steps <= max_steps,
+            "{preset:?}: {:?}",
+            default.trajectory.stats
+        );
     }
-    assert!(
-        default.trajectory.stats.steps <= 30,
-        "{:?}",
-        default.trajectory.stats
-    );
 }

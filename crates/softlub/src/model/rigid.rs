@@ -25,6 +25,26 @@ impl Rigid {
     }
 }
 
+impl Rigid {
+    /// The terminal velocities `[Delta', X_G', Theta']` at the gap `delta`:
+    /// where the rigid lubrication drag of each equation (see [`Rigid`])
+    /// balances gravity, `Delta' = -cos(alpha) Delta^(3/2) / xi`,
+    /// `X_G' = sqrt(eps/2) sin(alpha) sqrt(Delta) / ((2/3) eps xi)`,
+    /// `Theta' = 0`. Each equation is linear in its own velocity, so each is
+    /// `-f(0) / (df/dv)` of the forcing itself.
+    pub fn terminal_velocities(&self, delta: f64) -> [f64; 3] {
+        let rest = self.forcing(&[delta, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let unit = self.forcing(&[delta, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        std::array::from_fn(|i| -rest[i] / (unit[i] - rest[i]))
+    }
+
+    /// The gravitational accelerations `[Delta'', X_G'', Theta'']` at rest
+    /// at the gap `delta`.
+    pub fn accelerations_at_rest(&self, delta: f64) -> [f64; 3] {
+        self.forcing(&[delta, 0.0, 0.0, 0.0, 0.0, 0.0])
+    }
+}
+
 impl Model for Rigid {
     fn kind(&self) -> ModelKind {
         ModelKind::Rigid
@@ -72,6 +92,32 @@ impl Model for Rigid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The terminal velocities are the closed forms of the doc comment, and
+    /// the forcing vanishes there (to rounding).
+    #[test]
+    fn terminal_velocities_balance_gravity() {
+        for (alpha, xi, eps, delta) in [
+            (0.3, 2.0, 0.2, 0.7),
+            (1.2, 0.1, 0.05, 3.0),
+            (0.0, 5.0, 0.1, 1e-2),
+        ] {
+            let m = Rigid::new(Params::new(alpha, xi, 0.1, eps).unwrap());
+            let v = m.terminal_velocities(delta);
+            let dd = -alpha.cos() * delta.powf(1.5) / xi;
+            let xd = (eps / 2.0).sqrt() * alpha.sin() * delta.sqrt() / (2.0 / 3.0 * eps * xi);
+            assert!((v[0] - dd).abs() <= 1e-14 * dd.abs(), "{v:?} vs {dd}");
+            assert!(
+                (v[1] - xd).abs() <= 1e-14 * xd.abs().max(1e-300),
+                "{v:?} vs {xd}"
+            );
+            assert_eq!(v[2], 0.0);
+            let f = m.forcing(&[delta, 0.0, 0.0, v[0], v[1], v[2]]);
+            for (fi, gi) in f.iter().zip(m.accelerations_at_rest(delta)) {
+                assert!(fi.abs() <= 1e-14 * gi.abs().max(1.0), "{f:?}");
+            }
+        }
+    }
 
     /// The closed-form Jacobian agrees with central differences of the
     /// accelerations to 1e-6 relative over a grid of states and parameters.
