@@ -23,23 +23,21 @@ impl Rigid {
             trig: params.alpha().sin_cos(),
         }
     }
-}
 
-impl Rigid {
-    /// The terminal velocities `[Delta', X_G', Theta']` at the gap `delta`:
-    /// where the rigid lubrication drag of each equation (see [`Rigid`])
-    /// balances gravity, `Delta' = -cos(alpha) Delta^(3/2) / xi`,
+    /// The terminal velocities `[Delta', X_G', Theta']` at the gap
+    /// `delta > 0`: where the rigid lubrication drag of each equation (see
+    /// [`Rigid`]) balances gravity, `Delta' = -cos(alpha) Delta^(3/2) / xi`,
     /// `X_G' = sqrt(eps/2) sin(alpha) sqrt(Delta) / ((2/3) eps xi)`,
     /// `Theta' = 0`. Each equation is linear in its own velocity, so each is
     /// `-f(0) / (df/dv)` of the forcing itself.
     pub fn terminal_velocities(&self, delta: f64) -> [f64; 3] {
-        let rest = self.forcing(&[delta, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let rest = self.accelerations_at_rest(delta);
         let unit = self.forcing(&[delta, 0.0, 0.0, 1.0, 1.0, 1.0]);
         std::array::from_fn(|i| -rest[i] / (unit[i] - rest[i]))
     }
 
     /// The gravitational accelerations `[Delta'', X_G'', Theta'']` at rest
-    /// at the gap `delta`.
+    /// at the gap `delta > 0`.
     pub fn accelerations_at_rest(&self, delta: f64) -> [f64; 3] {
         self.forcing(&[delta, 0.0, 0.0, 0.0, 0.0, 0.0])
     }
