@@ -466,7 +466,7 @@ fn fig2_front_run(wall: WallLaw, kappa: f64, n: usize) -> FullRun {
 /// The thin incompressible layer's deflection forms a front in finite time
 /// (docs/wall-laws.md, "The incompressible layer in sliding runs"): the run
 /// stops with `DeflectionFront` on the diverging side of the contact, at a
-/// time that converges with the grid (measured 0.152, 0.146, 0.158, 0.164
+/// time that converges with the grid (measured 0.146, 0.146, 0.157, 0.164
 /// at N = 201, 401, 801, 1601; the gradient of the deflection is
 /// grid-converged to T = 0.12 and grows like N after T = 0.14), not as a
 /// spurious contact. A bonded layer of thickness 0.1 and Poisson ratio
