@@ -149,7 +149,7 @@ fn initial_fields(film: &Film, ip: InitialPressure, z: &mut [f64]) -> Result<()>
     };
     let mut p = vec![0.0; nb];
     if ip == InitialPressure::QuasiStatic {
-        rigid_pressure(film, &z[n..n + 6], &mut p)?;
+        rigid_pressure(&rigid_film(film), &z[n..n + 6], &mut p)?;
     }
     let mut zf = vec![0.0; n];
     for i in 0..nb {
@@ -194,14 +194,15 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
 }
 
-/// The largest rigid quasi-static pressure the weight of the cylinder builds
-/// over a run of length `t_end` from the rigid-body state `y`: that of the
+/// The largest rigid quasi-static pressure (on `rigid_film`, a
+/// [`rigid_film`]) the weight of the cylinder builds over a run of length
+/// `t_end` from the rigid-body state `y`: that of the
 /// rigid terminal velocities at the initial gap ([`Rigid::terminal_velocities`],
 /// where the rigid drag bears the weight), each capped by the speed free
 /// fall reaches in `t_end`. The scale of the field of a start from rest,
 /// whose initial velocities give none (0 where the gap is not positive or
 /// the pressure cannot be computed).
-fn weight_bearing_pressure(film: &Film, params: &Params, y: &[f64], t_end: f64) -> f64 {
+fn weight_bearing_pressure(rigid_film: &Film, params: &Params, y: &[f64], t_end: f64) -> f64 {
     let delta = y[0];
     if !(delta > 0.0) {
         return 0.0;
@@ -216,21 +217,27 @@ fn weight_bearing_pressure(film: &Film, params: &Params, y: &[f64], t_end: f64) 
         let cap = g[i].abs() * t_end;
         yt[3 + i] = v[i].max(-cap).min(cap);
     }
-    let mut p = vec![0.0; film.n()];
-    match rigid_pressure(film, &yt, &mut p) {
+    let mut p = vec![0.0; rigid_film.n()];
+    match rigid_pressure(rigid_film, &yt, &mut p) {
         Ok(()) => max_abs(&p),
         Err(_) => 0.0,
     }
 }
 
-/// The rigid quasi-static pressure (tiltpres on the grid: the film equation
-/// at `kappa = 0`) of the rigid-body state `y`, at the interior nodes of
-/// `film`'s grid.
-fn rigid_pressure(film: &Film, y: &[f64], p: &mut [f64]) -> Result<()> {
+/// `film` on a rigid wall: the one-field film equation at `kappa = 0`, on
+/// the same grid.
+fn rigid_film(film: &Film) -> Film {
     let mut rigid = film.clone();
     rigid.kappa = 0.0;
     rigid.wall = super::WallLaw::Winkler;
-    newton_pressure(&rigid, y, p)
+    rigid
+}
+
+/// The rigid quasi-static pressure (tiltpres on the grid) of the rigid-body
+/// state `y`, at the interior nodes of the grid of `rigid`, a
+/// [`rigid_film`].
+fn rigid_pressure(rigid: &Film, y: &[f64], p: &mut [f64]) -> Result<()> {
+    newton_pressure(rigid, y, p)
         .map(|_| ())
         .ok_or(Error::NoConvergence {
             what: "quasi-static initial pressure",
@@ -281,11 +288,12 @@ pub fn run(
         // the rigid quasi-static pressure: the quasi-static start, and with
         // the weight-bearing one the floor of the field tolerance (field_atol;
         // none if it cannot be computed, the run then takes smaller steps)
+        let rigid_film = rigid_film(&film);
         let mut p = vec![0.0; n];
-        let rigid = rigid_pressure(&film, &z[n..n + 6], &mut p);
+        let rigid = rigid_pressure(&rigid_film, &z[n..n + 6], &mut p);
         if rigid.is_ok() {
             p_scale = max_abs(&p).max(weight_bearing_pressure(
-                &film,
+                &rigid_film,
                 params,
                 &z[n..n + 6],
                 opts.t_end,
