@@ -60,7 +60,9 @@ pub struct SolveOptions {
     /// A singular height (or the contact floor) counts as reached when the
     /// predicted time to reach it, from the gap, its velocity and acceleration,
     /// falls below this; the stop time is that prediction added to the time
-    /// reached. Default 1e-10.
+    /// reached. Default 1e-10. (A singular height also counts as reached once
+    /// the predicted arrival time has settled to `1e-3 rtol max(t, 1)`,
+    /// docs/theory.md §3.)
     pub arrival_tol: f64,
     /// ... or when `|Delta - Delta_c| / Delta_c` falls below this (for slow
     /// arrivals, e.g. capture while sliding). Default 1e-11.

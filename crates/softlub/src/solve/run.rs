@@ -142,6 +142,10 @@ pub(super) struct Driver<'a, M: ?Sized> {
     rec: Recorder,
     contact_tol: f64,
     approach_fraction: f64,
+    /// The arrival predicted after the last accepted step: the barrier's
+    /// index in `sides`, the predicted time of arrival and the time still
+    /// needed then ([`Driver::prediction_settled`]).
+    last_arrival: Option<(usize, f64, f64)>,
 }
 
 impl<'a, M: Model + ?Sized> Driver<'a, M> {
@@ -212,6 +216,7 @@ impl<'a, M: Model + ?Sized> Driver<'a, M> {
             rec,
             contact_tol: (floor * opts.singular_rtol).max(1e-12),
             approach_fraction: (2.0 * opts.rtol.powf(0.125)).clamp(0.05, 0.3),
+            last_arrival: None,
         };
         while d.next < d.times.len() && d.times[d.next] <= 0.0 {
             let s = d.sample(d.times[d.next], &y0);
@@ -419,15 +424,22 @@ impl<'a, M: Model + ?Sized> Driver<'a, M> {
         let y = *y;
         self.rec.observe(self.model, t, &y);
 
-        // Arrival at a barrier: predicted remaining time below arrival_tol,
-        // or relative distance below singular_rtol.
+        // Arrival at a singular height: predicted remaining time below
+        // arrival_tol, relative distance below singular_rtol, or a predicted
+        // arrival time that has settled.
         let opts = self.opts;
-        for (s, side) in &self.sides {
+        let last = self.last_arrival.take();
+        for (i, (s, side)) in self.sides.iter().enumerate() {
             let dist = side * (y[0] - s.height);
             let dt = time_to_barrier(dist, -side * y[3], -side * f[3]);
-            if dt < opts.arrival_tol || dist / s.height < opts.singular_rtol {
-                let stop = singular_stop(self.model, arrival_time(t, dt), &y, s);
-                return Some(self.finish(stop, c));
+            if dt < ARRIVAL_SETTLE_MAX && self.last_arrival.is_none_or(|(_, _, d)| dt < d) {
+                self.last_arrival = Some((i, t + dt, dt));
+            }
+            let settled = last.is_some_and(|(j, pred_prev, dt_prev)| {
+                j == i && prediction_settled(t, dt, pred_prev, dt_prev, opts.rtol)
+            });
+            if dt < opts.arrival_tol || dist / s.height < opts.singular_rtol || settled {
+                return Some(self.arrive(i, t, dt, &y, f, c));
             }
         }
         let dist = y[0] - self.floor;
@@ -454,6 +466,32 @@ impl<'a, M: Model + ?Sized> Driver<'a, M> {
             return Some(self.finish(stop, c));
         }
         None
+    }
+
+    /// The stop on arrival at the singular height `sides[i]`, predicted at
+    /// `t + dt` from the state `y` (derivative `f`) of the last step.
+    #[cold]
+    #[inline(never)]
+    fn arrive(
+        &mut self,
+        i: usize,
+        t: f64,
+        dt: f64,
+        y: &[f64; 6],
+        f: &[f64; 6],
+        c: super::dop853::Counters,
+    ) -> Result<Run> {
+        let (s, side) = &self.sides[i];
+        let mut stop = singular_stop(self.model, arrival_time(t, dt), y, s);
+        if let StopReason::Singularity {
+            kind: SingularKind::WhileSliding,
+            ..
+        } = stop.reason
+        {
+            let y_stop = arrival_state(y, f, dt, (s.height, *side), self.opts.singular_rtol);
+            stop.state = State::from_array(&y_stop);
+        }
+        self.finish(stop, c)
     }
 
     /// Push the samples due up to `t_max`, from the dense output `at`.
@@ -506,6 +544,64 @@ fn arrival_time(t: f64, dt: f64) -> f64 {
 
 /// A predicted arrival at the floor from farther than this is a blow-up.
 const BLOW_UP_MIN_GAP: f64 = 1e-6;
+
+/// Predictions of the arrival at a singular height are compared from step to
+/// step once the time still needed is below this (the longest remaining time
+/// [`arrival_time`] adds).
+const ARRIVAL_SETTLE_MAX: f64 = 1e-3;
+
+/// Share of the run's tolerance `rtol max(t, 1)` that the settled prediction
+/// of an arrival time may still be wrong by (the integration error of the
+/// arrival time itself is about `1e-2 rtol max(t, 1)` on the captures of
+/// Figs. 5 and 7).
+const ARRIVAL_SETTLE_SHARE: f64 = 1e-3;
+
+/// Whether the predicted arrival time `t + dt` at a singular height has
+/// settled: the previous step predicted `pred_prev` with `dt_prev` still to
+/// go, and the error left in the new prediction, estimated as if it shrank
+/// only in proportion to the time still needed (`e = |t + dt - pred_prev| dt /
+/// (dt_prev - dt)`; on the captures it shrinks like `dt^2`, so this
+/// overestimates it), is within [`ARRIVAL_SETTLE_SHARE`] `rtol max(t, 1)`.
+///
+/// The approach to a singular height is integrated with steps of a fixed
+/// fraction of the time still needed ([`approach_limit`]), so without this
+/// test the last decades of that time, in which the prediction no longer
+/// changes, cost as many steps as the first ones.
+fn prediction_settled(t: f64, dt: f64, pred_prev: f64, dt_prev: f64, rtol: f64) -> bool {
+    dt < ARRIVAL_SETTLE_MAX
+        && dt < dt_prev
+        && (t + dt - pred_prev).abs() * dt
+            <= ARRIVAL_SETTLE_SHARE * rtol * t.max(1.0) * (dt_prev - dt)
+}
+
+/// The state at the arrival time `t + dt` of a stop while sliding at a
+/// singular height, extrapolated from the state `y` (derivative `f`) of the
+/// last step: the positions to second order, the velocities (finite on this
+/// arrival) to first. The gap keeps its distance from the singular height
+/// (`barrier`: the height and the side it is approached from), but no more
+/// than `singular_rtol` of the height, where the forces stay finite. (In a
+/// crash the velocities diverge and the stop keeps the last step's state.)
+fn arrival_state(
+    y: &[f64; 6],
+    f: &[f64; 6],
+    dt: f64,
+    (height, side): (f64, f64),
+    singular_rtol: f64,
+) -> [f64; 6] {
+    if !(dt.is_finite() && dt < ARRIVAL_SETTLE_MAX) {
+        return *y;
+    }
+    let dist = side * (y[0] - height);
+    let mut out = *y;
+    out[0] = height + side * dist.min(singular_rtol * height);
+    for i in 1..3 {
+        out[i] = y[i] + dt * (f[i] + 0.5 * dt * f[i + 3]);
+    }
+    for i in 3..6 {
+        out[i] = y[i] + dt * f[i];
+    }
+    out
+}
 
 fn blow_up_stop(t: f64, y: &[f64; 6]) -> Stop {
     Stop {
@@ -867,5 +963,49 @@ impl Recorder {
         }
         out.sort_by(|a, b| a.t.total_cmp(&b.t));
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A prediction whose error shrinks like `dt^2` (the captures) or like
+    /// `dt`, the time still needed shrinking by 0.7 per step (the implicit
+    /// approach fraction): the test says "settled" only once the error left
+    /// is within the share of the tolerance, and at most a step later than
+    /// an oracle that knew the error would.
+    #[test]
+    fn prediction_settles_only_within_its_share_of_the_tolerance() {
+        let (t_arrive, rtol) = (6.4, 1e-8);
+        let bound = ARRIVAL_SETTLE_SHARE * rtol * t_arrive;
+        for power in [1, 2] {
+            let err = |dt: f64| 0.03 * dt.powi(power);
+            let (mut dt_prev, mut dt) = (5e-4, 3.5e-4);
+            let mut oracle = None;
+            let mut k = 0;
+            let settled_at = loop {
+                let (t, t_prev) = (t_arrive - dt, t_arrive - dt_prev);
+                let (pred, pred_prev) = (t_arrive + err(dt), t_arrive + err(dt_prev));
+                if oracle.is_none() && err(dt) <= bound {
+                    oracle = Some(k);
+                }
+                if prediction_settled(t, pred - t, pred_prev, pred_prev - t_prev, rtol) {
+                    break k;
+                }
+                (dt_prev, dt) = (dt, 0.7 * dt);
+                k += 1;
+                assert!(k < 200, "never settled (power {power})");
+            };
+            assert!(err(dt) <= bound, "power {power}: error {:e}", err(dt));
+            let oracle = oracle.expect("the oracle settles first");
+            assert!(
+                settled_at <= oracle + 1,
+                "power {power}: {settled_at} vs {oracle}"
+            );
+        }
+        // Not settled while the time still needed is long or not shrinking.
+        assert!(!prediction_settled(1.0, 2e-3, 1.0, 3e-3, 1e-8));
+        assert!(!prediction_settled(1.0, 1e-5, 1.0 - 1e-5, 1e-5, 1e-8));
     }
 }

@@ -87,6 +87,50 @@ fn fig5_slow_crashes_and_fast_is_captured_while_sliding() {
     assert!(fast.trajectory.stop.t > 4.0 * slow.trajectory.stop.t);
 }
 
+/// A capture stops once its predicted arrival time has settled
+/// (`run::prediction_settled`), decades of the approach before the gap is
+/// within `singular_rtol` of Delta_c1, without losing accuracy: the stop time
+/// of Fig. 5 fast agrees with the independent reference arrival, T =
+/// 6.36629596333 (SciPy DOP853 at rtol 1e-13, which softlub and CVODE match
+/// to 5e-13 and 1.6e-12; BENCHMARKS.md, "Reference solutions"), to 0.05 rtol
+/// relative (measured 0.005-0.016 rtol), and the stop state is extrapolated
+/// to the stop time: it agrees with that of a run at rtol 1e-12 to 10 rtol
+/// (measured below 5e-9 at rtol 1e-6; without the extrapolation X_G would be
+/// off by X_G' times the 3e-5 still to go at rtol 1e-8, 5e-6 relative).
+/// Before the test the rtol-1e-8 run took 1569 evaluations; now 1339.
+#[test]
+fn capture_stops_when_the_predicted_arrival_has_settled() {
+    let c = Preset::Fig5Fast.case();
+    let m = Asymptotic::new(c.params);
+    let at = |rtol: f64| {
+        let o = SolveOptions {
+            t_end: c.t_end,
+            rtol,
+            atol: rtol * 1e-2,
+            output: Output::EndsOnly,
+            ..SolveOptions::default()
+        };
+        run(&m, c.initial, &o).unwrap()
+    };
+    let reference = 6.36629596333;
+    let tight = at(1e-12).trajectory;
+    for rtol in [1e-6, 1e-8, 1e-10] {
+        let r = at(rtol);
+        assert_eq!(singular(&r).2, SingularKind::WhileSliding);
+        let tr = r.trajectory;
+        let err = (tr.stop.t - reference).abs() / reference;
+        assert!(err < 0.05 * rtol, "rtol {rtol:e}: stop-time error {err:e}");
+        let (a, b) = (tr.stop.state.to_array(), tight.stop.state.to_array());
+        for i in 1..6 {
+            let d = (a[i] - b[i]).abs() / b[i].abs().max(1.0);
+            assert!(d < 10.0 * rtol, "rtol {rtol:e}, component {i}: {d:e}");
+        }
+        if rtol == 1e-8 {
+            assert!(tr.stats.rhs_evals < 1400, "{:?}", tr.stats);
+        }
+    }
+}
+
 /// Fig. 7: the paper's figure shows convergence to Delta_inf ≈ 0.524, but
 /// Delta_inf < Delta_c1 ≈ 0.620, where m_z < 0 and the steady state is a
 /// saddle. What the equations really do: the cylinder is captured by the
