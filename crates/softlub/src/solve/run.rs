@@ -576,11 +576,17 @@ fn prediction_settled(t: f64, dt: f64, pred_prev: f64, dt_prev: f64, rtol: f64) 
 
 /// The state at the arrival time `t + dt` of a stop while sliding at a
 /// singular height, extrapolated from the state `y` (derivative `f`) of the
-/// last step: the positions to second order, the velocities (finite on this
-/// arrival) to first. The gap keeps its distance from the singular height
-/// (`barrier`: the height and the side it is approached from), but no more
-/// than `singular_rtol` of the height, where the forces stay finite. (In a
-/// crash the velocities diverge and the stop keeps the last step's state.)
+/// last step: the positions to second order, the velocities to first. The
+/// gap keeps its distance from the height (`barrier`: the height and the side
+/// it is approached from), but no more than `singular_rtol` of it, where the
+/// forces stay finite. (In a crash the velocities diverge and the stop keeps
+/// the last step's state.)
+///
+/// The singular block's acceleration may grow without bound on such an
+/// arrival too: if a velocity approaches its limit like `v* + B s^n` in the
+/// time `s` still to go, the first-order extrapolation leaves `(1 - n) B
+/// dt^n` of the last step's `B dt^n`, less for `0 < n < 2`, and is
+/// second-order accurate where the velocity is smooth.
 fn arrival_state(
     y: &[f64; 6],
     f: &[f64; 6],

@@ -94,10 +94,11 @@ fn fig5_slow_crashes_and_fast_is_captured_while_sliding() {
 /// 6.36629596333 (SciPy DOP853 at rtol 1e-13, which softlub and CVODE match
 /// to 5e-13 and 1.6e-12; BENCHMARKS.md, "Reference solutions"), to 0.05 rtol
 /// relative (measured 0.005-0.016 rtol), and the stop state is extrapolated
-/// to the stop time: it agrees with that of a run at rtol 1e-12 to 10 rtol
-/// (measured below 5e-9 at rtol 1e-6; without the extrapolation X_G would be
-/// off by X_G' times the 3e-5 still to go at rtol 1e-8, 5e-6 relative).
-/// Before the test the rtol-1e-8 run took 1569 evaluations; now 1339.
+/// to the stop time: it agrees with that of a run at rtol 1e-12 to rtol
+/// (relative to max(|y|, 1); measured at most 0.09 rtol; without the
+/// extrapolation X_G would be off by X_G' times the 3e-5 still to go at
+/// rtol 1e-8, 5e-6 relative). Without the test the rtol-1e-8 run takes 1569
+/// evaluations; with it 1339.
 #[test]
 fn capture_stops_when_the_predicted_arrival_has_settled() {
     let c = Preset::Fig5Fast.case();
@@ -123,7 +124,7 @@ fn capture_stops_when_the_predicted_arrival_has_settled() {
         let (a, b) = (tr.stop.state.to_array(), tight.stop.state.to_array());
         for i in 1..6 {
             let d = (a[i] - b[i]).abs() / b[i].abs().max(1.0);
-            assert!(d < 10.0 * rtol, "rtol {rtol:e}, component {i}: {d:e}");
+            assert!(d < rtol, "rtol {rtol:e}, component {i}: {d:e}");
         }
         if rtol == 1e-8 {
             assert!(tr.stats.rhs_evals < 1400, "{:?}", tr.stats);
