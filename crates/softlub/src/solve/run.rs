@@ -144,7 +144,7 @@ pub(super) struct Driver<'a, M: ?Sized> {
     approach_fraction: f64,
     /// The arrival predicted after the last accepted step: the barrier's
     /// index in `sides`, the predicted time of arrival and the time still
-    /// needed then ([`Driver::prediction_settled`]).
+    /// needed then ([`prediction_settled`]).
     last_arrival: Option<(usize, f64, f64)>,
 }
 
@@ -585,7 +585,7 @@ fn prediction_settled(t: f64, dt: f64, pred_prev: f64, dt_prev: f64, rtol: f64) 
 /// The singular block's acceleration may grow without bound on such an
 /// arrival too: if a velocity approaches its limit like `v* + B s^n` in the
 /// time `s` still to go, the first-order extrapolation leaves `(1 - n) B
-/// dt^n` of the last step's `B dt^n`, less for `0 < n < 2`, and is
+/// dt^n` of the last step's `B dt^n`: less for `0 < n < 2`, and it is
 /// second-order accurate where the velocity is smooth.
 fn arrival_state(
     y: &[f64; 6],

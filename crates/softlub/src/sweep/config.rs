@@ -18,8 +18,9 @@ use serde::Deserialize;
 #[serde(deny_unknown_fields)]
 pub struct SolverConfig {
     /// A singular height counts as reached within this relative distance
-    /// (default 1e-11 as in `softlub run`; 1e-6 is 1.6x faster and changes
-    /// no class, see `docs/sweeps.md`).
+    /// (default 1e-11 as in `softlub run`; 1e-6 changes no class and, since
+    /// the run also stops once the predicted arrival has settled, saves only
+    /// about 2 % of the evaluations, see `docs/sweeps.md`).
     pub singular_rtol: Option<f64>,
     /// Predicted time-to-arrival below which a singular height counts as
     /// reached (default 1e-10).
