@@ -216,7 +216,11 @@ pub struct Stop {
     pub t: f64,
     /// Why.
     pub reason: StopReason,
-    /// State at the stop (always finite).
+    /// State at the stop (always finite). On an arrival while sliding at a
+    /// singular height it is extrapolated to the stop time from the last
+    /// step (docs/theory.md §3); on a crash into a singular height or the
+    /// floor it is the last step's, from up to the predicted time before
+    /// the stop.
     pub state: State,
 }
 

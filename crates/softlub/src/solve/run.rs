@@ -606,7 +606,11 @@ fn arrival_state(
     for i in 3..6 {
         out[i] = y[i] + dt * f[i];
     }
-    out
+    if out.iter().all(|v| v.is_finite()) {
+        out
+    } else {
+        *y
+    }
 }
 
 fn blow_up_stop(t: f64, y: &[f64; 6]) -> Stop {
