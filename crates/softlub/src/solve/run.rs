@@ -432,7 +432,7 @@ impl<'a, M: Model + ?Sized> Driver<'a, M> {
         for (i, (s, side)) in self.sides.iter().enumerate() {
             let dist = side * (y[0] - s.height);
             let dt = time_to_barrier(dist, -side * y[3], -side * f[3]);
-            if dt < ARRIVAL_SETTLE_MAX && self.last_arrival.is_none_or(|(_, _, d)| dt < d) {
+            if dt < ARRIVAL_MAX && self.last_arrival.is_none_or(|(_, _, d)| dt < d) {
                 self.last_arrival = Some((i, t + dt, dt));
             }
             let settled = last.is_some_and(|(j, pred_prev, dt_prev)| {
@@ -532,10 +532,11 @@ impl<'a, M: Model + ?Sized> Driver<'a, M> {
 }
 
 /// The stop time of an arrival: the time reached plus the predicted time
-/// still needed (it is tiny: below `arrival_tol`, or the remaining distance is
-/// below `singular_rtol`); `t` itself if no arrival is predicted.
+/// still needed (it is small: below `arrival_tol`, the remaining distance
+/// below `singular_rtol`, or the prediction settled); `t` itself if no
+/// arrival within [`ARRIVAL_MAX`] is predicted.
 fn arrival_time(t: f64, dt: f64) -> f64 {
-    if dt.is_finite() && dt < 1e-3 {
+    if dt.is_finite() && dt < ARRIVAL_MAX {
         t + dt
     } else {
         t
@@ -545,10 +546,11 @@ fn arrival_time(t: f64, dt: f64) -> f64 {
 /// A predicted arrival at the floor from farther than this is a blow-up.
 const BLOW_UP_MIN_GAP: f64 = 1e-6;
 
-/// Predictions of the arrival at a singular height are compared from step to
-/// step once the time still needed is below this (the longest remaining time
-/// [`arrival_time`] adds).
-const ARRIVAL_SETTLE_MAX: f64 = 1e-3;
+/// The longest predicted time still needed that a stop adds to the time
+/// reached ([`arrival_time`]) and extrapolates the state over
+/// ([`arrival_state`]); predictions of the arrival at a singular height are
+/// compared from step to step below it ([`prediction_settled`]).
+const ARRIVAL_MAX: f64 = 1e-3;
 
 /// Share of the run's tolerance `rtol max(t, 1)` that the settled prediction
 /// of an arrival time may still be wrong by (the integration error of the
@@ -568,7 +570,7 @@ const ARRIVAL_SETTLE_SHARE: f64 = 1e-3;
 /// test the last decades of that time, in which the prediction no longer
 /// changes, cost as many steps as the first ones.
 fn prediction_settled(t: f64, dt: f64, pred_prev: f64, dt_prev: f64, rtol: f64) -> bool {
-    dt < ARRIVAL_SETTLE_MAX
+    dt < ARRIVAL_MAX
         && dt < dt_prev
         && (t + dt - pred_prev).abs() * dt
             <= ARRIVAL_SETTLE_SHARE * rtol * t.max(1.0) * (dt_prev - dt)
@@ -594,7 +596,7 @@ fn arrival_state(
     (height, side): (f64, f64),
     singular_rtol: f64,
 ) -> [f64; 6] {
-    if !(dt.is_finite() && dt < ARRIVAL_SETTLE_MAX) {
+    if !(dt.is_finite() && dt < ARRIVAL_MAX) {
         return *y;
     }
     let dist = side * (y[0] - height);

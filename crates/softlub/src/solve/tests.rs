@@ -24,6 +24,20 @@ fn run_preset(p: Preset) -> Run {
     }
 }
 
+/// The asymptotic model on preset `p` to `t_end` at `rtol` (atol = 1e-2 rtol),
+/// the ends only.
+fn run_at(p: Preset, t_end: f64, rtol: f64) -> Run {
+    let c = p.case();
+    let o = SolveOptions {
+        t_end,
+        rtol,
+        atol: rtol * 1e-2,
+        output: Output::EndsOnly,
+        ..SolveOptions::default()
+    };
+    run(&Asymptotic::new(c.params), c.initial, &o).unwrap()
+}
+
 fn singular(r: &Run) -> (Block, f64, SingularKind) {
     match r.trajectory.stop.reason {
         StopReason::Singularity {
@@ -101,18 +115,7 @@ fn fig5_slow_crashes_and_fast_is_captured_while_sliding() {
 /// evaluations; with it 1339.
 #[test]
 fn capture_stops_when_the_predicted_arrival_has_settled() {
-    let c = Preset::Fig5Fast.case();
-    let m = Asymptotic::new(c.params);
-    let at = |rtol: f64| {
-        let o = SolveOptions {
-            t_end: c.t_end,
-            rtol,
-            atol: rtol * 1e-2,
-            output: Output::EndsOnly,
-            ..SolveOptions::default()
-        };
-        run(&m, c.initial, &o).unwrap()
-    };
+    let at = |rtol: f64| run_at(Preset::Fig5Fast, Preset::Fig5Fast.case().t_end, rtol);
     let reference = 6.36629596333;
     let tight = at(1e-12).trajectory;
     for rtol in [1e-6, 1e-8, 1e-10] {
@@ -310,20 +313,7 @@ fn mirror_symmetry_on_horizontal_wall() {
 /// and monotonically less as the tolerance tightens.
 #[test]
 fn tolerance_convergence() {
-    let stop_t = |p: Preset, rtol: f64| {
-        let c = p.case();
-        let o = SolveOptions {
-            t_end: c.t_end,
-            rtol,
-            atol: rtol * 1e-2,
-            output: Output::EndsOnly,
-            ..SolveOptions::default()
-        };
-        run(&Asymptotic::new(c.params), c.initial, &o)
-            .unwrap()
-            .trajectory
-            .stop
-    };
+    let stop_t = |p: Preset, rtol: f64| run_at(p, p.case().t_end, rtol).trajectory.stop;
     for p in [Preset::Fig4, Preset::Fig5Slow] {
         let (a, b) = (stop_t(p, 1e-10).t, stop_t(p, 1e-12).t);
         assert!((a - b).abs() < 1e-8, "{p:?}: {a} vs {b}");
@@ -334,22 +324,7 @@ fn tolerance_convergence() {
     );
     assert!((a - b).abs() < 1e-5, "capture: {a} vs {b}");
     // Fig. 2 at T = 20 (smooth): errors shrink with the tolerance.
-    let fig2 = |rtol: f64| {
-        let c = Preset::Fig2.case();
-        let o = SolveOptions {
-            t_end: 20.0,
-            rtol,
-            atol: rtol * 1e-2,
-            output: Output::EndsOnly,
-            ..SolveOptions::default()
-        };
-        run(&Asymptotic::new(c.params), c.initial, &o)
-            .unwrap()
-            .trajectory
-            .stop
-            .state
-            .delta
-    };
+    let fig2 = |rtol: f64| run_at(Preset::Fig2, 20.0, rtol).trajectory.stop.state.delta;
     let (d6, d8, d10, d13) = (fig2(1e-6), fig2(1e-8), fig2(1e-10), fig2(1e-13));
     let (e6, e8, e10) = ((d6 - d13).abs(), (d8 - d13).abs(), (d10 - d13).abs());
     assert!(e8 < e6 && e10 < e8, "{e6} {e8} {e10}");
