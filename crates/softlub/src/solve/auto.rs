@@ -1,5 +1,5 @@
 //! Automatic choice of the integrator: DOP853 while the problem is not stiff,
-//! RADAU5 from the moment it becomes stiff.
+//! RADAU5 from the moment it becomes stiff or RADAU5 is measured to be cheaper.
 //!
 //! Stiffness is detected with Hairer's test for DOP853: the quotient
 //! `h |lambda| ~ h ||f(y_new) - k_12|| / ||y_new - Y_12||` of the two last
@@ -16,6 +16,21 @@
 //! stops). After 15 such accepted steps (a run of 6 steps below resets the
 //! count) the problem is declared stiff and the integration goes on with
 //! RADAU5 from the current state; it does not switch back.
+//!
+//! **Trials of RADAU5.** Well inside DOP853's stability region the error
+//! estimate of a *mildly* stiff run can be dominated by its stiff component:
+//! on the rigid-wall sedimentation (Fig. 5 fast, rigid model, rtol 1e-10)
+//! DOP853's steps shrink from 0.05 to 0.012 between T = 4 and T = 16 while
+//! `h |lambda|` only climbs from 0.7 to 3.9, and RADAU5 takes steps of 0.06
+//! to 0.25 there. So after 15 accepted steps above [`PROBE_H_LAMBDA`] = 1
+//! (counted like the stiff steps) RADAU5 is tried for one step, started at
+//! [`PROBE_GAIN`] times DOP853's proposed step. It is kept if the step it
+//! then proposes is at least that long (a RADAU5 step costs about two DOP853
+//! steps, [`RADAU5_STEP_COST`], and the margin is 1.25); otherwise DOP853
+//! resumes from the state reached, with the step it proposed, and the next
+//! trial needs twice as many steps. No trial is made when the step limit of
+//! the driver (the approach to a singular height or the floor) is below
+//! the step RADAU5 would need.
 //!
 //! The switch is made at the *start* of the next step, so that the dense
 //! output of the step just taken (used by the driver for samples and events)
@@ -41,16 +56,37 @@ pub const STIFF_STEPS: usize = 15;
 /// Consecutive non-stiff steps that reset the stiff count.
 pub(super) const NONSTIFF_RESET: usize = 6;
 
+/// Stiffness indicator `h |lambda|` above which a DOP853 step counts towards
+/// a trial of RADAU5 (see [`AutoStepper`]): well inside DOP853's stability
+/// region, where its error estimate may already be dominated by a stiff
+/// component and its steps shrink while the solution grows smoother.
+pub const PROBE_H_LAMBDA: f64 = 1.0;
+/// Cost of a RADAU5 step in DOP853 steps on the 6-d models (measured with
+/// callgrind on the Fig. 5 capture: about 5.9 k instructions per RADAU5 step
+/// with two Newton iterations, 2.9 k per DOP853 step).
+pub const RADAU5_STEP_COST: f64 = 2.0;
+/// A trial keeps RADAU5 if the step it proposes is longer than this many
+/// times DOP853's (the cost ratio with a margin).
+pub const PROBE_GAIN: f64 = 1.25 * RADAU5_STEP_COST;
+
 /// The stiffness count of [`Method::Auto`]: how many stiff-looking DOP853
 /// steps have been accepted, how many non-stiff ones since, and whether the
-/// switch to RADAU5 is due (shared by [`AutoStepper`] and the batch
-/// integrator, so that both switch at the same step).
+/// switch to RADAU5 (or a trial of it) is due (shared by [`AutoStepper`] and
+/// the batch integrator, so that both switch at the same step).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub(super) struct Stiffness {
     stiff: usize,
     nonstiff: usize,
     /// The switch is due at the start of the next step.
     pub(super) switch_pending: bool,
+    /// Steps above [`PROBE_H_LAMBDA`], and non-stiff ones since.
+    probe_stiff: usize,
+    probe_nonstiff: usize,
+    /// Trials of RADAU5 that gave the step back to DOP853: each doubles
+    /// the count the next trial needs.
+    probes_failed: u32,
+    /// A trial of RADAU5 is due at the start of the next step.
+    pub(super) probe_pending: bool,
 }
 
 impl Stiffness {
@@ -68,7 +104,39 @@ impl Stiffness {
                 self.stiff = 0;
             }
         }
+        if h_lambda > PROBE_H_LAMBDA {
+            self.probe_nonstiff = 0;
+            self.probe_stiff += 1;
+            if self.probe_stiff >= STIFF_STEPS << self.probes_failed.min(16) {
+                self.probe_pending = true;
+            }
+        } else {
+            self.probe_nonstiff += 1;
+            if self.probe_nonstiff >= NONSTIFF_RESET {
+                self.probe_stiff = 0;
+            }
+        }
     }
+
+    /// Whether DOP853 hands over at the start of the next step.
+    pub(super) fn pending(&self) -> bool {
+        self.switch_pending || self.probe_pending
+    }
+
+    /// A trial of RADAU5 gave the step back: count again, for longer.
+    fn probe_failed(&mut self) {
+        self.probes_failed += 1;
+        self.probe_stiff = 0;
+        self.probe_nonstiff = 0;
+        self.probe_pending = false;
+    }
+}
+
+/// A trial of RADAU5 under way: DOP853's proposed step when it began.
+#[derive(Debug, Clone, Copy)]
+struct Probe {
+    h_dop: f64,
+    t_start: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -89,6 +157,11 @@ pub struct AutoStepper<const N: usize> {
     retired: Counters,
     stiffness: Stiffness,
     switched_at: Option<f64>,
+    /// RADAU5 is on trial (see [`AutoStepper::step`]).
+    probe: Option<Probe>,
+    /// The trial failed: DOP853 resumes at the start of the next step with
+    /// this step.
+    resume_dop: Option<f64>,
 }
 
 impl<const N: usize> AutoStepper<N> {
@@ -116,6 +189,8 @@ impl<const N: usize> AutoStepper<N> {
             retired: Counters::default(),
             stiffness: Stiffness::default(),
             switched_at: None,
+            probe: None,
+            resume_dop: None,
         })
     }
 
@@ -131,6 +206,8 @@ impl<const N: usize> AutoStepper<N> {
             retired: Counters::default(),
             stiffness,
             switched_at: None,
+            probe: None,
+            resume_dop: None,
         }
     }
 
@@ -138,7 +215,7 @@ impl<const N: usize> AutoStepper<N> {
     /// not taken over and no switch is pending.
     pub(super) fn as_dop853(&self) -> Option<(&Dop853<N>, Stiffness)> {
         match &self.inner {
-            Inner::Dop(d) if !self.stiffness.switch_pending => Some((d, self.stiffness)),
+            Inner::Dop(d) if !self.stiffness.pending() => Some((d, self.stiffness)),
             _ => None,
         }
     }
@@ -146,6 +223,11 @@ impl<const N: usize> AutoStepper<N> {
     /// Time at which [`Method::Auto`] switched to RADAU5, if it did.
     pub fn switched_at(&self) -> Option<f64> {
         self.switched_at
+    }
+
+    /// Trials of RADAU5 that gave the step back to DOP853.
+    pub fn trials_failed(&self) -> u32 {
+        self.stiffness.probes_failed
     }
 
     /// Whether RADAU5 is the current integrator.
@@ -200,15 +282,8 @@ impl<const N: usize> AutoStepper<N> {
         t_bound: f64,
         h_max: f64,
     ) -> Result<()> {
-        if self.stiffness.switch_pending {
-            self.stiffness.switch_pending = false;
-            if let Inner::Dop(d) = &self.inner {
-                let r =
-                    Radau5::new(rhs, d.t(), *d.y(), self.rtol, self.atol)?.with_initial_step(d.h());
-                self.retired = d.counters;
-                self.switched_at = Some(d.t());
-                self.inner = Inner::Radau(Box::new(r));
-            }
+        if self.stiffness.pending() || self.resume_dop.is_some() {
+            self.hand_over(rhs, h_max)?;
         }
         match &mut self.inner {
             Inner::Dop(d) => {
@@ -216,9 +291,68 @@ impl<const N: usize> AutoStepper<N> {
                 if self.method == Method::Auto {
                     self.stiffness.observe(d.h_lambda());
                 }
-                Ok(())
             }
-            Inner::Radau(r) => r.step(rhs, t_bound, h_max),
+            Inner::Radau(r) => {
+                r.step(rhs, t_bound, h_max)?;
+                if self.probe.is_some() {
+                    self.judge_probe(h_max);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Change the integrator at the start of a step: to RADAU5 for good
+    /// (the stiffness count said so), to RADAU5 on trial, or back to DOP853
+    /// after a failed trial. Out of line: the step loop stays small.
+    #[cold]
+    #[inline(never)]
+    fn hand_over(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized), h_max: f64) -> Result<()> {
+        let probe = !self.stiffness.switch_pending;
+        self.stiffness.switch_pending = false;
+        self.stiffness.probe_pending = false;
+        match &self.inner {
+            // A trial cannot pay if h_max caps RADAU5 below the step it needs.
+            Inner::Dop(d) if probe && PROBE_GAIN * d.h() > h_max => self.stiffness.probe_failed(),
+            Inner::Dop(d) => {
+                let h = if probe { PROBE_GAIN * d.h() } else { d.h() };
+                let r = Radau5::new(rhs, d.t(), *d.y(), self.rtol, self.atol)?.with_initial_step(h);
+                self.retired = self.retired + d.counters;
+                if probe {
+                    self.probe = Some(Probe {
+                        h_dop: d.h(),
+                        t_start: d.t(),
+                    });
+                } else {
+                    self.switched_at = Some(d.t());
+                }
+                self.inner = Inner::Radau(Box::new(r));
+            }
+            Inner::Radau(r) => {
+                if let Some(h) = self.resume_dop.take() {
+                    let d = Dop853::resume(r.t(), *r.y(), *r.f(), self.rtol, self.atol, h);
+                    self.retired = self.retired + r.counters;
+                    self.inner = Inner::Dop(d);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// After the first step of a trial of RADAU5 (capped by `h_max`): keep
+    /// RADAU5 if the step it proposes pays for its cost, or else let DOP853
+    /// resume at the start of the next step with the step it proposed.
+    #[cold]
+    #[inline(never)]
+    fn judge_probe(&mut self, h_max: f64) {
+        let (Some(p), Inner::Radau(r)) = (self.probe.take(), &self.inner) else {
+            return;
+        };
+        if r.h().min(h_max) >= PROBE_GAIN * p.h_dop.min(h_max) {
+            self.switched_at = Some(p.t_start);
+        } else {
+            self.stiffness.probe_failed();
+            self.resume_dop = Some(p.h_dop);
         }
     }
 
@@ -328,6 +462,107 @@ mod tests {
         assert!(t_switch > 0.0 && t_switch < 100.0, "switched at {t_switch}");
         assert!(c.steps < 5000 && c.jac_evals > 0, "{c:?}");
         assert!(max_err < 1e-6, "relative error {max_err:e}");
+    }
+
+    /// An oscillator `y'' = -omega^2 y` at a loose tolerance: DOP853 steps at
+    /// `h omega` above 1, so RADAU5 is tried, but the step it proposes is 40
+    /// times shorter (measured), so each trial hands the step back. The
+    /// solution stays on `cos(omega t)` as closely as with DOP853 alone, the
+    /// dense output is continuous across the hand-backs, the counters add up,
+    /// and the trials cost a few dozen right-hand sides each.
+    #[test]
+    fn trial_of_radau5_hands_back_when_it_does_not_pay() {
+        let omega = 10.0;
+        let mut rhs = move |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| {
+            dy[0] = y[1];
+            dy[1] = -omega * omega * y[0];
+            true
+        };
+        let (rtol, atol, t_end) = (1e-5, 1e-7, 100.0);
+        let mut auto =
+            AutoStepper::new(Method::Auto, &mut rhs, 0.0, [1.0, 0.0], rtol, atol).unwrap();
+        let mut steps = 0;
+        let mut max_err: f64 = 0.0;
+        let mut prev_y = [1.0, 0.0];
+        let mut implicit_steps = 0;
+        while auto.t() < t_end {
+            auto.step(&mut rhs, t_end, f64::INFINITY).unwrap();
+            steps += 1;
+            implicit_steps += usize::from(auto.is_implicit());
+            assert!(auto.prepare_dense(&mut rhs));
+            let y_start = auto.interpolate(auto.t_old());
+            assert!(
+                (y_start[0] - prev_y[0]).abs() < 1e-12,
+                "dense output jumps at t = {}",
+                auto.t_old()
+            );
+            prev_y = *auto.y();
+            max_err = max_err.max((auto.y()[0] - (omega * auto.t()).cos()).abs());
+        }
+        let c = auto.counters();
+        let mut d = Dop853::new(&mut rhs, 0.0, [1.0, 0.0], rtol, atol).unwrap();
+        let mut dop_err: f64 = 0.0;
+        while d.t() < t_end {
+            d.step(&mut rhs, t_end, f64::INFINITY).unwrap();
+            assert!(d.prepare_dense(&mut rhs));
+            dop_err = dop_err.max((d.y()[0] - (omega * d.t()).cos()).abs());
+        }
+        let trials = auto.trials_failed();
+        assert!(trials >= 2, "{trials} failed trials");
+        assert_eq!(implicit_steps, trials as usize);
+        assert_eq!(auto.switched_at(), None);
+        assert!(!auto.is_implicit());
+        assert_eq!(c.steps, steps);
+        // Each trial costs about 20 right-hand sides (measured 19-22).
+        assert!(
+            c.rhs_evals <= d.counters.rhs_evals + 30 * trials as usize,
+            "{c:?} against DOP853 alone {:?}",
+            d.counters
+        );
+        assert!(
+            max_err <= 1.5 * dop_err,
+            "error {max_err:e}, DOP853 alone {dop_err:e}"
+        );
+    }
+
+    /// Driver level: the rigid-wall Fig. 5 fast run at rtol 1e-10 is mildly
+    /// stiff long before Hairer's test fires (DOP853 alone took 9647
+    /// right-hand sides, 8918 of them up to T = 16, before the stiffness test
+    /// switched); the trial of RADAU5 keeps it from T = 7.4, and the run needs
+    /// fewer than 4000 evaluations. Its final state at T = 50 agrees with an
+    /// rtol-1e-13 run to 1e-9 (relative to `max(|y|, 1)`; measured 4e-12).
+    #[test]
+    fn trial_keeps_radau5_on_the_mildly_stiff_rigid_sedimentation() {
+        let case = Preset::Fig5Fast.case();
+        let model = Rigid::new(case.params);
+        let at = |rtol: f64| {
+            let opts = SolveOptions {
+                t_end: case.t_end,
+                rtol,
+                atol: rtol * 1e-2,
+                output: Output::EndsOnly,
+                ..Default::default()
+            };
+            run(&model, case.initial, &opts).unwrap().trajectory
+        };
+        let (tr, reference) = (at(1e-10), at(1e-13));
+        assert!(
+            matches!(tr.stop.reason, StopReason::EndTime),
+            "{:?}",
+            tr.stop
+        );
+        assert!(
+            tr.stats.jac_evals > 0 && tr.stats.rhs_evals < 4000,
+            "{:?}",
+            tr.stats
+        );
+        let (y, y_ref) = (tr.stop.state.to_array(), reference.stop.state.to_array());
+        for (a, b) in y.iter().zip(&y_ref) {
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+                "{y:?} vs {y_ref:?}"
+            );
+        }
     }
 
     /// Driver level: the rigid-wall Fig. 2 case (xi = 0.1, alpha = pi/4), which

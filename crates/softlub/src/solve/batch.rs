@@ -102,7 +102,7 @@ pub fn run_batch<const L: usize>(jobs: &[Job]) -> Vec<Result<Run>> {
                     break;
                 }
                 let ints = ints.as_mut().expect("a lane is filled");
-                if lane.stiffness.switch_pending {
+                if lane.stiffness.pending() {
                     // Stiff: RADAU5 takes over on the scalar path.
                     let Some(lane) = lanes[l].take() else { break };
                     let job = lane.job;

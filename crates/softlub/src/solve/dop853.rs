@@ -117,28 +117,33 @@ impl<const N: usize> Dop853<N> {
                 allowed: "inside the model's domain (finite forces, det M != 0)",
             });
         }
-        let mut s = Self {
+        let mut s = Self::resume(t0, y0, f, rtol, atol, 0.0);
+        s.counters.rhs_evals = 1;
+        s.h = s.initial_step(rhs);
+        Ok(s)
+    }
+
+    /// Go on from `(t, y)` with the derivative `f` there (already evaluated,
+    /// so no right-hand side is counted) and the first step `h`: the explicit
+    /// method taking over from another integrator at a state it reached.
+    pub(super) fn resume(t: f64, y: [f64; N], f: [f64; N], rtol: f64, atol: f64, h: f64) -> Self {
+        Self {
             rtol,
             atol,
-            t: t0,
-            y: y0,
+            t,
+            y,
             f,
-            h: 0.0,
-            t_old: t0,
-            y_old: y0,
+            h,
+            t_old: t,
+            y_old: y,
             f_old: f,
             k: [[0.0; N]; 16],
             dense: [[0.0; N]; 7],
             dense_ready: false,
-            y_stage12: y0,
+            y_stage12: y,
             h_lambda: 0.0,
-            counters: Counters {
-                rhs_evals: 1,
-                ..Counters::default()
-            },
-        };
-        s.h = s.initial_step(rhs);
-        Ok(s)
+            counters: Counters::default(),
+        }
     }
 
     /// Current time.

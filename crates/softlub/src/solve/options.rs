@@ -22,8 +22,9 @@ pub enum Method {
     /// The implicit RADAU5 throughout (for stiff problems).
     Radau5,
     /// DOP853, switching once to RADAU5 when Hairer's stiffness test fires
-    /// (`h |lambda| > 4` in 15 recent accepted steps, see
-    /// [`crate::solve::auto`]). The default.
+    /// (`h |lambda| > 4` in 15 recent accepted steps), or earlier when a
+    /// one-step trial of RADAU5 (after 15 steps with `h |lambda| > 1`) shows
+    /// it the cheaper method (see [`crate::solve::auto`]). The default.
     #[default]
     Auto,
 }
