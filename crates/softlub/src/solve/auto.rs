@@ -132,13 +132,6 @@ impl Stiffness {
     }
 }
 
-/// A trial of RADAU5 under way: DOP853's proposed step when it began.
-#[derive(Debug, Clone, Copy)]
-struct Probe {
-    h_dop: f64,
-    t_start: f64,
-}
-
 #[derive(Debug, Clone)]
 enum Inner<const N: usize> {
     Dop(Dop853<N>),
@@ -157,8 +150,6 @@ pub struct AutoStepper<const N: usize> {
     retired: Counters,
     stiffness: Stiffness,
     switched_at: Option<f64>,
-    /// RADAU5 is on trial (see [`AutoStepper::step`]).
-    probe: Option<Probe>,
     /// The trial failed: DOP853 resumes at the start of the next step with
     /// this step.
     resume_dop: Option<f64>,
@@ -189,7 +180,6 @@ impl<const N: usize> AutoStepper<N> {
             retired: Counters::default(),
             stiffness: Stiffness::default(),
             switched_at: None,
-            probe: None,
             resume_dop: None,
         })
     }
@@ -206,7 +196,6 @@ impl<const N: usize> AutoStepper<N> {
             retired: Counters::default(),
             stiffness,
             switched_at: None,
-            probe: None,
             resume_dop: None,
         }
     }
@@ -282,8 +271,10 @@ impl<const N: usize> AutoStepper<N> {
         t_bound: f64,
         h_max: f64,
     ) -> Result<()> {
-        if self.stiffness.pending() || self.resume_dop.is_some() {
-            self.hand_over(rhs, h_max)?;
+        if (self.stiffness.pending() || self.resume_dop.is_some())
+            && self.hand_over(rhs, t_bound, h_max)?
+        {
+            return Ok(());
         }
         match &mut self.inner {
             Inner::Dop(d) => {
@@ -294,9 +285,6 @@ impl<const N: usize> AutoStepper<N> {
             }
             Inner::Radau(r) => {
                 r.step(rhs, t_bound, h_max)?;
-                if self.probe.is_some() {
-                    self.judge_probe(h_max);
-                }
             }
         }
         Ok(())
@@ -304,28 +292,53 @@ impl<const N: usize> AutoStepper<N> {
 
     /// Change the integrator at the start of a step: to RADAU5 for good
     /// (the stiffness count said so), to RADAU5 on trial, or back to DOP853
-    /// after a failed trial. Out of line: the step loop stays small.
+    /// after a failed trial. `true` if the trial took the step. Out of line:
+    /// the step loop stays small.
+    ///
+    /// A trial is one attempt of RADAU5 at [`PROBE_GAIN`] times DOP853's
+    /// proposed step `h_dop`. Rejected, it is discarded and DOP853 goes on
+    /// from where it was (the attempt's work is counted). Accepted, it is the
+    /// step; RADAU5 is kept if the step it then proposes is at least as long
+    /// (both capped by `h_max`), or else DOP853 resumes from the state
+    /// reached, with `h_dop`, at the start of the next step.
     #[cold]
     #[inline(never)]
-    fn hand_over(&mut self, rhs: &mut (impl OdeRhs<N> + ?Sized), h_max: f64) -> Result<()> {
-        let probe = !self.stiffness.switch_pending;
+    fn hand_over(
+        &mut self,
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        t_bound: f64,
+        h_max: f64,
+    ) -> Result<bool> {
+        let trial = !self.stiffness.switch_pending;
         self.stiffness.switch_pending = false;
         self.stiffness.probe_pending = false;
         match &self.inner {
             // A trial cannot pay if h_max caps RADAU5 below the step it needs.
-            Inner::Dop(d) if probe && PROBE_GAIN * d.h() > h_max => self.stiffness.probe_failed(),
-            Inner::Dop(d) => {
-                let h = if probe { PROBE_GAIN * d.h() } else { d.h() };
-                let r = Radau5::new(rhs, d.t(), *d.y(), self.rtol, self.atol)?.with_initial_step(h);
-                self.retired = self.retired + d.counters;
-                if probe {
-                    self.probe = Some(Probe {
-                        h_dop: d.h(),
-                        t_start: d.t(),
-                    });
-                } else {
-                    self.switched_at = Some(d.t());
+            Inner::Dop(d) if trial && PROBE_GAIN * d.h() > h_max => self.stiffness.probe_failed(),
+            Inner::Dop(d) if trial => {
+                let (t0, h_dop) = (d.t(), d.h());
+                let mut r = Radau5::new(rhs, t0, *d.y(), self.rtol, self.atol)?
+                    .with_initial_step(PROBE_GAIN * h_dop);
+                if !r.attempt(rhs, t_bound, h_max)? {
+                    self.retired = self.retired + r.counters;
+                    self.stiffness.probe_failed();
+                    return Ok(false);
                 }
+                self.retired = self.retired + d.counters;
+                if r.h().min(h_max) >= PROBE_GAIN * h_dop.min(h_max) {
+                    self.switched_at = Some(t0);
+                } else {
+                    self.stiffness.probe_failed();
+                    self.resume_dop = Some(h_dop);
+                }
+                self.inner = Inner::Radau(Box::new(r));
+                return Ok(true);
+            }
+            Inner::Dop(d) => {
+                let r =
+                    Radau5::new(rhs, d.t(), *d.y(), self.rtol, self.atol)?.with_initial_step(d.h());
+                self.retired = self.retired + d.counters;
+                self.switched_at = Some(d.t());
                 self.inner = Inner::Radau(Box::new(r));
             }
             Inner::Radau(r) => {
@@ -336,24 +349,7 @@ impl<const N: usize> AutoStepper<N> {
                 }
             }
         }
-        Ok(())
-    }
-
-    /// After the first step of a trial of RADAU5 (capped by `h_max`): keep
-    /// RADAU5 if the step it proposes pays for its cost, or else let DOP853
-    /// resume at the start of the next step with the step it proposed.
-    #[cold]
-    #[inline(never)]
-    fn judge_probe(&mut self, h_max: f64) {
-        let (Some(p), Inner::Radau(r)) = (self.probe.take(), &self.inner) else {
-            return;
-        };
-        if r.h().min(h_max) >= PROBE_GAIN * p.h_dop.min(h_max) {
-            self.switched_at = Some(p.t_start);
-        } else {
-            self.stiffness.probe_failed();
-            self.resume_dop = Some(p.h_dop);
-        }
+        Ok(false)
     }
 
     /// Make the dense output of the last accepted step available.
@@ -509,7 +505,7 @@ mod tests {
         }
         let trials = auto.trials_failed();
         assert!(trials >= 2, "{trials} failed trials");
-        assert_eq!(implicit_steps, trials as usize);
+        assert!(implicit_steps <= trials as usize);
         assert_eq!(auto.switched_at(), None);
         assert!(!auto.is_implicit());
         assert_eq!(c.steps, steps);

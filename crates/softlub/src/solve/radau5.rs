@@ -817,107 +817,135 @@ impl<const N: usize> Radau5<N> {
         let mut h = self.h.min(h_max);
         let mut reject = false;
         loop {
-            let min_step = 10.0 * (self.t.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
-            if h.is_nan() || h < min_step {
-                return Err(Error::StepSizeTooSmall { t: self.t, h });
+            match self.attempt_at(rhs, t_bound, h, &mut reject)? {
+                None => return Ok(()),
+                Some(h_next) => h = h_next,
             }
-            let t_new = if self.t + h >= t_bound {
-                t_bound
-            } else {
-                self.t + h
-            };
-            let h_try = t_new - self.t;
-            if self.need_jac && !self.jac_current {
-                self.compute_jac(rhs);
-            }
-            if self.lu_h != Some(h_try) && !self.decompose(h_try) {
-                // Singular iteration matrix: shorten the step.
-                h = h_try * DIVERGENCE_FACTOR;
-                self.note_rejection(&mut reject);
-                continue;
-            }
-            let (z, newt) = match self.newton(rhs, h_try) {
-                Newton::Converged(z, newt) => (z, newt),
-                Newton::Refused => {
-                    h = h_try * DOMAIN_FACTOR;
-                    self.note_rejection(&mut reject);
-                    continue;
-                }
-                Newton::Diverged => {
-                    h = h_try * DIVERGENCE_FACTOR;
-                    self.note_rejection(&mut reject);
-                    continue;
-                }
-                Newton::TooSlow(fac) => {
-                    h = h_try * fac;
-                    self.note_rejection(&mut reject);
-                    continue;
-                }
-            };
-            let err = self.error_estimate(rhs, h_try, &z, reject);
-            // Step-size proposal (8.25), with the Newton iteration count.
-            let nit = NIT as f64;
-            let fac = SAFE.min(SAFE * (1.0 + 2.0 * nit) / (newt as f64 + 2.0 * nit));
-            let mut quot = FACR.max(FACL.min(err.sqrt().sqrt() / fac));
-            let mut h_new = h_try / quot;
-            if err < 1.0 {
-                let y_new: [f64; N] = std::array::from_fn(|i| self.y[i] + z[2][i]);
-                let mut f_new = [0.0; N];
-                self.counters.rhs_evals += 1;
-                if !rhs.eval(t_new, &y_new, &mut f_new) || f_new.iter().any(|v| !v.is_finite()) {
-                    h = h_try * DOMAIN_FACTOR;
-                    self.note_rejection(&mut reject);
-                    continue;
-                }
-                // Gustafsson's predictive controller.
-                if !self.first {
-                    let facgus =
-                        (self.h_acc / h_try) * (err * err / self.err_acc).sqrt().sqrt() / SAFE;
-                    let facgus = FACR.max(FACL.min(facgus));
-                    quot = quot.max(facgus);
-                    h_new = h_try / quot;
-                }
-                self.h_acc = h_try;
-                self.err_acc = err.max(1e-2);
-                // Collocation polynomial of this step.
-                for i in 0..N {
-                    let (z1, z2, z3) = (z[0][i], z[1][i], z[2][i]);
-                    self.cont[0][i] = (z2 - z3) / C2M1;
-                    let ak = (z1 - z2) / C1MC2;
-                    let acont3 = (ak - z1 / C1) / C2;
-                    self.cont[1][i] = (ak - self.cont[0][i]) / C1M1;
-                    self.cont[2][i] = self.cont[1][i] - acont3;
-                }
-                self.t_old = self.t;
-                self.y_old = self.y;
-                self.h_old = h_try;
-                self.t = t_new;
-                self.y = y_new;
-                self.f = f_new;
-                self.first = false;
-                self.counters.steps += 1;
-                self.jac_current = false;
-                self.need_jac = self.theta > THET;
-                if reject {
-                    h_new = h_new.min(h_try);
-                }
-                let qt = h_new / h_try;
-                if !self.need_jac && (QUOT1..=QUOT2).contains(&qt) {
-                    // Keep h and reuse the LU factors.
-                    h_new = h_try;
-                }
-                // Keep the proposal based on the nominal step, not the one
-                // clipped at t_bound.
-                self.h = if t_new == t_bound && h_try < h {
-                    h_new.max(h)
-                } else {
-                    h_new
-                };
-                return Ok(());
-            }
-            h = if self.first { h_try * 0.1 } else { h_new };
-            self.note_rejection(&mut reject);
         }
+    }
+
+    /// Attempt one step (with the proposed step, never beyond `t_bound` nor
+    /// longer than `h_max`): `true` if it was accepted, `false` if it was
+    /// rejected (the state is then unchanged; the attempt's work is counted).
+    ///
+    /// # Errors
+    /// [`Error::StepSizeTooSmall`] when the step falls below round-off.
+    pub(super) fn attempt(
+        &mut self,
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        t_bound: f64,
+        h_max: f64,
+    ) -> Result<bool> {
+        let mut reject = false;
+        let h = self.h.min(h_max);
+        Ok(self.attempt_at(rhs, t_bound, h, &mut reject)?.is_none())
+    }
+
+    /// One attempt at the step `h`: `None` if accepted, or the step to try
+    /// next; `reject` records whether an attempt of this step was rejected.
+    #[inline(always)]
+    fn attempt_at(
+        &mut self,
+        rhs: &mut (impl OdeRhs<N> + ?Sized),
+        t_bound: f64,
+        h: f64,
+        reject: &mut bool,
+    ) -> Result<Option<f64>> {
+        let min_step = 10.0 * (self.t.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
+        if h.is_nan() || h < min_step {
+            return Err(Error::StepSizeTooSmall { t: self.t, h });
+        }
+        let t_new = if self.t + h >= t_bound {
+            t_bound
+        } else {
+            self.t + h
+        };
+        let h_try = t_new - self.t;
+        if self.need_jac && !self.jac_current {
+            self.compute_jac(rhs);
+        }
+        if self.lu_h != Some(h_try) && !self.decompose(h_try) {
+            // Singular iteration matrix: shorten the step.
+            self.note_rejection(reject);
+            return Ok(Some(h_try * DIVERGENCE_FACTOR));
+        }
+        let (z, newt) = match self.newton(rhs, h_try) {
+            Newton::Converged(z, newt) => (z, newt),
+            Newton::Refused => {
+                self.note_rejection(reject);
+                return Ok(Some(h_try * DOMAIN_FACTOR));
+            }
+            Newton::Diverged => {
+                self.note_rejection(reject);
+                return Ok(Some(h_try * DIVERGENCE_FACTOR));
+            }
+            Newton::TooSlow(fac) => {
+                self.note_rejection(reject);
+                return Ok(Some(h_try * fac));
+            }
+        };
+        let err = self.error_estimate(rhs, h_try, &z, *reject);
+        // Step-size proposal (8.25), with the Newton iteration count.
+        let nit = NIT as f64;
+        let fac = SAFE.min(SAFE * (1.0 + 2.0 * nit) / (newt as f64 + 2.0 * nit));
+        let mut quot = FACR.max(FACL.min(err.sqrt().sqrt() / fac));
+        let mut h_new = h_try / quot;
+        if err < 1.0 {
+            let y_new: [f64; N] = std::array::from_fn(|i| self.y[i] + z[2][i]);
+            let mut f_new = [0.0; N];
+            self.counters.rhs_evals += 1;
+            if !rhs.eval(t_new, &y_new, &mut f_new) || f_new.iter().any(|v| !v.is_finite()) {
+                self.note_rejection(reject);
+                return Ok(Some(h_try * DOMAIN_FACTOR));
+            }
+            // Gustafsson's predictive controller.
+            if !self.first {
+                let facgus = (self.h_acc / h_try) * (err * err / self.err_acc).sqrt().sqrt() / SAFE;
+                let facgus = FACR.max(FACL.min(facgus));
+                quot = quot.max(facgus);
+                h_new = h_try / quot;
+            }
+            self.h_acc = h_try;
+            self.err_acc = err.max(1e-2);
+            // Collocation polynomial of this step.
+            for i in 0..N {
+                let (z1, z2, z3) = (z[0][i], z[1][i], z[2][i]);
+                self.cont[0][i] = (z2 - z3) / C2M1;
+                let ak = (z1 - z2) / C1MC2;
+                let acont3 = (ak - z1 / C1) / C2;
+                self.cont[1][i] = (ak - self.cont[0][i]) / C1M1;
+                self.cont[2][i] = self.cont[1][i] - acont3;
+            }
+            self.t_old = self.t;
+            self.y_old = self.y;
+            self.h_old = h_try;
+            self.t = t_new;
+            self.y = y_new;
+            self.f = f_new;
+            self.first = false;
+            self.counters.steps += 1;
+            self.jac_current = false;
+            self.need_jac = self.theta > THET;
+            if *reject {
+                h_new = h_new.min(h_try);
+            }
+            let qt = h_new / h_try;
+            if !self.need_jac && (QUOT1..=QUOT2).contains(&qt) {
+                // Keep h and reuse the LU factors.
+                h_new = h_try;
+            }
+            // Keep the proposal based on the nominal step, not the one
+            // clipped at t_bound.
+            self.h = if t_new == t_bound && h_try < h {
+                h_new.max(h)
+            } else {
+                h_new
+            };
+            return Ok(None);
+        }
+        let h = if self.first { h_try * 0.1 } else { h_new };
+        self.note_rejection(reject);
+        Ok(Some(h))
     }
 
     fn note_rejection(&mut self, reject: &mut bool) {
