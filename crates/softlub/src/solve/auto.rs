@@ -219,9 +219,30 @@ impl<const N: usize> AutoStepper<N> {
         self.stiffness.probes_failed
     }
 
-    /// Whether RADAU5 is the current integrator.
+    /// Whether RADAU5 takes the next step (after a failed trial of RADAU5
+    /// it is DOP853 again, though RADAU5 took the last step).
     pub fn is_implicit(&self) -> bool {
-        matches!(self.inner, Inner::Radau(_))
+        matches!(self.inner, Inner::Radau(_)) && self.resume_dop.is_none()
+    }
+
+    /// The DOP853 that takes the next step, carrying the counters of the
+    /// whole run, and the stiffness count; or the stepper itself if RADAU5
+    /// takes it or a switch or trial is due (the batch integrator takes a
+    /// run back into its lanes after a failed trial).
+    pub(super) fn into_dop853(self) -> std::result::Result<(Dop853<N>, Stiffness), Self> {
+        if self.stiffness.pending() {
+            return Err(self);
+        }
+        let total = self.counters();
+        let mut d = match (&self.inner, self.resume_dop) {
+            (Inner::Dop(d), _) => d.clone(),
+            (Inner::Radau(r), Some(h)) => {
+                Dop853::resume(r.t(), *r.y(), *r.f(), self.rtol, self.atol, h)
+            }
+            (Inner::Radau(_), None) => return Err(self),
+        };
+        d.counters = total;
+        Ok((d, self.stiffness))
     }
 
     /// Current time.
