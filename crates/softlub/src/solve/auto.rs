@@ -30,7 +30,9 @@
 //! resumes from the state reached, with the step it proposed, and the next
 //! trial needs twice as many steps. No trial is made when the step limit of
 //! the driver (the approach to a singular height or the floor) is below
-//! the step RADAU5 would need.
+//! the step RADAU5 would need. A trial is one attempt: rejected, it is
+//! discarded and DOP853 goes on from where it was. The batch integrator
+//! takes a run whose trial failed back into its lane.
 //!
 //! The switch is made at the *start* of the next step, so that the dense
 //! output of the step just taken (used by the driver for samples and events)
@@ -226,23 +228,22 @@ impl<const N: usize> AutoStepper<N> {
     }
 
     /// The DOP853 that takes the next step, carrying the counters of the
-    /// whole run, and the stiffness count; or the stepper itself if RADAU5
-    /// takes it or a switch or trial is due (the batch integrator takes a
-    /// run back into its lanes after a failed trial).
-    pub(super) fn into_dop853(self) -> std::result::Result<(Dop853<N>, Stiffness), Self> {
+    /// whole run, and the stiffness count; `None` if RADAU5 takes it or a
+    /// switch or trial is due (the batch integrator takes a run back into
+    /// its lanes after a failed trial).
+    pub(super) fn next_dop853(&self) -> Option<(Dop853<N>, Stiffness)> {
         if self.stiffness.pending() {
-            return Err(self);
+            return None;
         }
-        let total = self.counters();
         let mut d = match (&self.inner, self.resume_dop) {
             (Inner::Dop(d), _) => d.clone(),
             (Inner::Radau(r), Some(h)) => {
                 Dop853::resume(r.t(), *r.y(), *r.f(), self.rtol, self.atol, h)
             }
-            (Inner::Radau(_), None) => return Err(self),
+            (Inner::Radau(_), None) => return None,
         };
-        d.counters = total;
-        Ok((d, self.stiffness))
+        d.counters = self.counters();
+        Some((d, self.stiffness))
     }
 
     /// Current time.

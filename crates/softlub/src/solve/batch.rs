@@ -234,8 +234,8 @@ fn trial_step<'a, const L: usize>(
         out[job] = Some(r);
         return None;
     }
-    match ode.into_dop853() {
-        Ok((d, stiffness)) => {
+    match ode.next_dop853() {
+        Some((d, stiffness)) => {
             ints.load(l, &d);
             Some(Lane {
                 job,
@@ -245,7 +245,7 @@ fn trial_step<'a, const L: usize>(
                 in_step: false,
             })
         }
-        Err(ode) => {
+        None => {
             out[job] = Some((*driver).run_from(ode));
             None
         }
@@ -325,6 +325,8 @@ mod tests {
             .collect()
     }
 
+    /// Among the jobs are runs whose trial of RADAU5 fails and that go on in
+    /// their lane (15 such returns at the default rtol 1e-10).
     #[test]
     fn batch_runs_are_the_scalar_runs_bit_for_bit() {
         let jobs = jobs();
