@@ -67,8 +67,9 @@ pub const PROBE_H_LAMBDA: f64 = 1.0;
 /// callgrind on the Fig. 5 capture: about 5.9 k instructions per RADAU5 step
 /// with two Newton iterations, 2.9 k per DOP853 step).
 pub const RADAU5_STEP_COST: f64 = 2.0;
-/// A trial keeps RADAU5 if the step it proposes is longer than this many
-/// times DOP853's (the cost ratio with a margin).
+/// A trial attempts RADAU5 at this many times DOP853's proposed step and
+/// keeps it if the step it then proposes is at least as long (the cost
+/// ratio with a margin of 1.25).
 pub const PROBE_GAIN: f64 = 1.25 * RADAU5_STEP_COST;
 
 /// The stiffness count of [`Method::Auto`]: how many stiff-looking DOP853
@@ -531,7 +532,7 @@ mod tests {
         assert_eq!(auto.switched_at(), None);
         assert!(!auto.is_implicit());
         assert_eq!(c.steps, steps);
-        // Each trial costs about 20 right-hand sides (measured 19-22).
+        // A trial costs a few dozen right-hand sides at most.
         assert!(
             c.rhs_evals <= d.counters.rhs_evals + 30 * trials as usize,
             "{c:?} against DOP853 alone {:?}",
