@@ -78,13 +78,12 @@ pub const PROBE_GAIN: f64 = 1.25 * RADAU5_STEP_COST;
 /// the batch integrator, so that both switch at the same step).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub(super) struct Stiffness {
-    stiff: usize,
-    nonstiff: usize,
+    /// Steps above [`STIFF_H_LAMBDA`].
+    stiff: StepCount,
     /// The switch is due at the start of the next step.
     pub(super) switch_pending: bool,
-    /// Steps above [`PROBE_H_LAMBDA`], and non-stiff ones since.
-    probe_stiff: usize,
-    probe_nonstiff: usize,
+    /// Steps above [`PROBE_H_LAMBDA`].
+    probe: StepCount,
     /// Trials of RADAU5 that gave the step back to DOP853: each doubles
     /// the count the next trial needs.
     probes_failed: u32,
@@ -92,32 +91,48 @@ pub(super) struct Stiffness {
     pub(super) probe_pending: bool,
 }
 
+/// Accepted steps above a threshold of `h |lambda|`, and those below since:
+/// [`NONSTIFF_RESET`] in a row below reset the count.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+struct StepCount {
+    above: usize,
+    below: usize,
+}
+
+impl StepCount {
+    /// Count a step; the steps above so far if this one is above.
+    fn observe(&mut self, above: bool) -> Option<usize> {
+        if above {
+            self.below = 0;
+            self.above += 1;
+            Some(self.above)
+        } else {
+            self.below += 1;
+            if self.below >= NONSTIFF_RESET {
+                self.above = 0;
+            }
+            None
+        }
+    }
+}
+
 impl Stiffness {
     /// Count an accepted DOP853 step whose stiffness indicator is `h_lambda`.
     pub(super) fn observe(&mut self, h_lambda: f64) {
-        if h_lambda > STIFF_H_LAMBDA {
-            self.nonstiff = 0;
-            self.stiff += 1;
-            if self.stiff >= STIFF_STEPS {
-                self.switch_pending = true;
-            }
-        } else {
-            self.nonstiff += 1;
-            if self.nonstiff >= NONSTIFF_RESET {
-                self.stiff = 0;
-            }
+        if self
+            .stiff
+            .observe(h_lambda > STIFF_H_LAMBDA)
+            .is_some_and(|n| n >= STIFF_STEPS)
+        {
+            self.switch_pending = true;
         }
-        if h_lambda > PROBE_H_LAMBDA {
-            self.probe_nonstiff = 0;
-            self.probe_stiff += 1;
-            if self.probe_stiff >= STIFF_STEPS << self.probes_failed.min(16) {
-                self.probe_pending = true;
-            }
-        } else {
-            self.probe_nonstiff += 1;
-            if self.probe_nonstiff >= NONSTIFF_RESET {
-                self.probe_stiff = 0;
-            }
+        let needed = STIFF_STEPS << self.probes_failed.min(16);
+        if self
+            .probe
+            .observe(h_lambda > PROBE_H_LAMBDA)
+            .is_some_and(|n| n >= needed)
+        {
+            self.probe_pending = true;
         }
     }
 
@@ -129,8 +144,7 @@ impl Stiffness {
     /// A trial of RADAU5 gave the step back: count again, for longer.
     fn probe_failed(&mut self) {
         self.probes_failed += 1;
-        self.probe_stiff = 0;
-        self.probe_nonstiff = 0;
+        self.probe = StepCount::default();
         self.probe_pending = false;
     }
 }

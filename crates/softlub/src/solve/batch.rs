@@ -102,20 +102,12 @@ pub fn run_batch<const L: usize>(jobs: &[Job]) -> Vec<Result<Run>> {
                     break;
                 }
                 let ints = ints.as_mut().expect("a lane is filled");
-                if lane.stiffness.switch_pending {
-                    // Stiff: RADAU5 takes over on the scalar path.
+                if lane.stiffness.pending() {
+                    // RADAU5 takes over, for good or on trial: the step on
+                    // the scalar path, and back into the lane if DOP853
+                    // takes the next one.
                     let Some(lane) = lanes[l].take() else { break };
-                    let job = lane.job;
-                    out[job] = Some(hand_over(lane, ints, l));
-                    continue;
-                }
-                if lane.stiffness.probe_pending {
-                    // A trial of RADAU5: one step on the scalar path, and
-                    // back into the lane if DOP853 takes the next one.
-                    let Some(lane) = lanes[l].take() else { break };
-                    if let Some(lane) = trial_step(lane, ints, l, t_bound[l], &mut out) {
-                        lanes[l] = Some(lane);
-                    }
+                    lanes[l] = scalar_step(lane, ints, l, &mut out);
                     continue;
                 }
                 let c = ints.counters[l];
@@ -198,15 +190,14 @@ pub fn run_batch<const L: usize>(jobs: &[Job]) -> Vec<Result<Run>> {
         .collect()
 }
 
-/// One step of lane `l` on the scalar path, as [`Driver::run_from`] takes
-/// it (the trial of RADAU5 that is due); the lane back, reloaded, if DOP853
-/// takes the next step, or else the run finished on the scalar path into
-/// `out`.
-fn trial_step<'a, const L: usize>(
+/// One step of lane `l` on the scalar path ([`Driver::advance`]: the switch
+/// to RADAU5 or the trial of it that is due); the lane back, reloaded, if
+/// DOP853 takes the next step, or else the run finished on the scalar path
+/// into `out`.
+fn scalar_step<'a, const L: usize>(
     lane: Lane<'a>,
     ints: &mut Dop853Lanes<L>,
     l: usize,
-    t_end: f64,
     out: &mut [Option<Result<Run>>],
 ) -> Option<Lane<'a>> {
     let Lane {
@@ -217,45 +208,22 @@ fn trial_step<'a, const L: usize>(
         ..
     } = lane;
     let mut ode = AutoStepper::from_dop853(method, ints.to_dop853(l), stiffness);
-    let mut rhs = driver.rhs();
-    let c = ode.counters();
-    let h_max = match driver.before_step(ode.t(), ode.y(), ode.f(), c, ode.is_implicit()) {
-        Ok(h) => h,
-        Err(e) => {
-            out[job] = Some(Err(e));
-            return None;
-        }
-    };
-    if let Err(e) = ode.step(&mut rhs, t_end, h_max) {
-        out[job] = Some(driver.step_failed(e, ode.t(), ode.y(), ode.counters()));
-        return None;
-    }
-    if let Some(r) = driver.after_step(&mut ode) {
+    if let Some(r) = driver.advance(&mut ode, &mut driver.rhs()) {
         out[job] = Some(r);
         return None;
     }
-    match ode.next_dop853() {
-        Some((d, stiffness)) => {
-            ints.load(l, &d);
-            Some(Lane {
-                job,
-                driver,
-                method,
-                stiffness,
-                in_step: false,
-            })
-        }
-        None => {
-            out[job] = Some((*driver).run_from(ode));
-            None
-        }
-    }
-}
-
-/// Finish the run of lane `l` on the scalar path from its present state.
-fn hand_over<const L: usize>(lane: Lane<'_>, ints: &Dop853Lanes<L>, l: usize) -> Result<Run> {
-    let ode = AutoStepper::from_dop853(lane.method, ints.to_dop853(l), lane.stiffness);
-    (*lane.driver).run_from(ode)
+    let Some((d, stiffness)) = ode.next_dop853() else {
+        out[job] = Some((*driver).run_from(ode));
+        return None;
+    };
+    ints.load(l, &d);
+    Some(Lane {
+        job,
+        driver,
+        method,
+        stiffness,
+        in_step: false,
+    })
 }
 
 #[cfg(test)]

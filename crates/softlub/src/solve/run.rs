@@ -280,15 +280,29 @@ impl<'a, M: Model + ?Sized> Driver<'a, M> {
     pub(super) fn run_from(mut self, mut ode: AutoStepper<6>) -> Result<Run> {
         let mut rhs = self.rhs();
         loop {
-            let c = ode.counters();
-            let h_max = self.before_step(ode.t(), ode.y(), ode.f(), c, ode.is_implicit())?;
-            if let Err(e) = ode.step(&mut rhs, self.opts.t_end, h_max) {
-                return self.step_failed(e, ode.t(), ode.y(), ode.counters());
-            }
-            if let Some(r) = self.after_step(&mut ode) {
+            if let Some(r) = self.advance(&mut ode, &mut rhs) {
                 return r;
             }
         }
+    }
+
+    /// One step of `ode` with the barriers, budget and stops of the run:
+    /// the finished run if it ended (or failed), `None` if it goes on.
+    #[inline]
+    pub(super) fn advance(
+        &mut self,
+        ode: &mut AutoStepper<6>,
+        rhs: &mut ModelRhs<'a, M>,
+    ) -> Option<Result<Run>> {
+        let c = ode.counters();
+        let h_max = match self.before_step(ode.t(), ode.y(), ode.f(), c, ode.is_implicit()) {
+            Ok(h) => h,
+            Err(e) => return Some(Err(e)),
+        };
+        if let Err(e) = ode.step(rhs, self.opts.t_end, h_max) {
+            return Some(self.step_failed(e, ode.t(), ode.y(), ode.counters()));
+        }
+        self.after_step(ode)
     }
 
     /// Before a step from `(t, y)` (derivative `f`): the cancellation flag,
