@@ -46,6 +46,22 @@ pub(super) fn inv_eighth_root(x: f64) -> f64 {
 }
 pub(super) const MIN_FACTOR: f64 = 0.2;
 pub(super) const MAX_FACTOR: f64 = 10.0;
+/// Factor from an accepted step (error norm `err < 1`) to the next:
+/// Hairer's `0.9 err^(-1/8)` within [`MAX_FACTOR`], and no growth right
+/// after a rejection.
+#[inline]
+pub(super) fn accepted_factor(err: f64, rejected: bool) -> f64 {
+    let factor = if err == 0.0 {
+        MAX_FACTOR
+    } else {
+        (SAFETY * inv_eighth_root(err)).min(MAX_FACTOR)
+    };
+    if rejected {
+        factor.min(1.0)
+    } else {
+        factor
+    }
+}
 /// Step shrink factor when a stage leaves the domain.
 pub(super) const DOMAIN_FACTOR: f64 = 0.25;
 
@@ -323,14 +339,7 @@ impl<const N: usize> Dop853<N> {
                 Some((y_new, f_new)) => {
                     let err = self.error_norm(h_try, &y_new);
                     if err < 1.0 {
-                        let mut factor = if err == 0.0 {
-                            MAX_FACTOR
-                        } else {
-                            (SAFETY * inv_eighth_root(err)).min(MAX_FACTOR)
-                        };
-                        if rejected {
-                            factor = factor.min(1.0);
-                        }
+                        let factor = accepted_factor(err, rejected);
                         self.h_lambda = self.stiffness_indicator(h_try, &y_new, &f_new);
                         self.t_old = self.t;
                         self.y_old = self.y;

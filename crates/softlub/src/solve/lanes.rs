@@ -15,7 +15,7 @@
 #![allow(clippy::needless_range_loop)] // index loops over lanes are what vectorises
 
 use super::dop853::{
-    inv_eighth_root, Counters, Dop853, DOMAIN_FACTOR, MAX_FACTOR, MIN_FACTOR, SAFETY,
+    accepted_factor, inv_eighth_root, Counters, Dop853, DOMAIN_FACTOR, MIN_FACTOR, SAFETY,
 };
 use super::dop853_tableau::{A, E3, E5};
 use crate::model::AsymptoticLanes;
@@ -289,14 +289,7 @@ impl<const L: usize> Dop853Lanes<L> {
             }
             let e = err[l];
             if e < 1.0 {
-                let mut factor = if e == 0.0 {
-                    MAX_FACTOR
-                } else {
-                    (SAFETY * inv_eighth_root(e)).min(MAX_FACTOR)
-                };
-                if self.rejected[l] {
-                    factor = factor.min(1.0);
-                }
+                let factor = accepted_factor(e, self.rejected[l]);
                 self.h_lambda[l] = stiff[l];
                 self.t_old[l] = self.t[l];
                 self.t[l] = t_new[l];
