@@ -1,7 +1,7 @@
 //! The figure model: a [`Figure`] is a grid of [`Panel`]s, each with named
 //! [`Curve`]s, reference lines ([`RefLine`]), and for maps coloured cells
 //! and markers. Nothing here draws: [`crate::layout`] places it and writes
-//! SVG, [`crate::render`] turns that into PNG or PDF.
+//! SVG, [`mod@crate::render`] turns that into PNG or PDF.
 //!
 //! A curve that ends in a singularity carries an [`EndMark`]: it is drawn up to
 //! its stop and the stop gets a marker. If the last point (the singular state)

@@ -10,7 +10,7 @@
 //! A figure is a value ([`chart::Figure`]: panels of curves, reference lines,
 //! cells and markers, labels in a small math markup, [`text`]).
 //! [`layout`] places it on the page in points — legends outside the data,
-//! reference labels in the margins — and writes SVG; [`render`] turns the SVG
+//! reference labels in the margins — and writes SVG; [`mod@render`] turns the SVG
 //! into an anti-aliased PNG at any resolution (resvg) or a vector PDF
 //! (svg2pdf), both with the one embedded font family. [`style`] is the
 //! visual grammar every figure shares; [`data`] writes the tidy CSV and the

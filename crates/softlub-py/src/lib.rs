@@ -3,7 +3,7 @@
 //! It translates the library's API and adds no physics and no file format:
 //! keyword arguments become the run-config TOML keys, results come back as
 //! NumPy arrays and the dicts of the command line's `--json` documents, and
-//! errors become the exceptions of `softlub._errors` ([`errors`]). The
+//! errors become the exceptions of `softlub._errors` (module `errors`). The
 //! Python-side package (`python/softlub/`) adds the pure-Python conveniences
 //! (tables, progress bars) and the type stubs.
 

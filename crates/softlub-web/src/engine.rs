@@ -142,7 +142,7 @@ fn solve_error(e: softlub::Error, limits_max_steps: usize) -> ApiError {
 /// snapshots, `snapshots` (`t`, `s`, `p`, `h`).
 ///
 /// # Errors
-/// A solver failure (see [`solve_error`]).
+/// A solver failure (as `solve_error` words it).
 pub fn run(req: &RunRequest) -> Result<Value, ApiError> {
     let p = &req.problem;
     let sol = p.solve().map_err(|e| solve_error(e, p.opts.max_steps))?;

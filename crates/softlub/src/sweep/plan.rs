@@ -17,7 +17,8 @@ pub const FULL_SHAPE_SAMPLES: usize = 201;
 
 impl Problem {
     /// Integrate as a sweep row does: through [`Problem::integrate`], the
-    /// full model keeping [`FULL_SHAPE_SAMPLES`] samples to read its shape.
+    /// full model keeping `FULL_SHAPE_SAMPLES` (201) samples to read its
+    /// shape.
     ///
     /// # Errors
     /// As [`Problem::integrate`].
