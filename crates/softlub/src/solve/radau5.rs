@@ -207,6 +207,7 @@ impl<T: Scalar, const N: usize> Lu<T, N> {
     /// Factor the leading `n x n` block of the matrix held in `self.a`
     /// (`n <= N`; the rest is ignored) in place; `false` if it is singular to
     /// working precision.
+    #[inline(always)]
     fn factor_in_place(&mut self, n: usize) -> bool {
         let a = &mut self.a;
         for k in 0..n {
@@ -240,6 +241,7 @@ impl<T: Scalar, const N: usize> Lu<T, N> {
     }
 
     /// Solve `A x = b` in place for the leading `n` components.
+    #[inline(always)]
     fn solve_leading(&self, b: &mut [T; N], n: usize) {
         for k in 0..n {
             b.swap(k, self.piv[k]);
