@@ -197,7 +197,6 @@ fn lanes(n: u64, rounds: usize) {
     for _ in 0..rounds {
         for (m, times) in cpu.iter_mut().enumerate() {
             if only.as_ref().is_some_and(|o| !o.contains(&m)) {
-                times.push(f64::NAN);
                 continue;
             }
             let c0 = cpu_seconds();
@@ -215,19 +214,21 @@ fn lanes(n: u64, rounds: usize) {
             assert!(got == want, "{} differs from the scalar runs", names[m]);
         }
     }
-    let base = {
-        let mut v = cpu[0].clone();
+    let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
+        v.get(v.len() / 2).copied()
     };
+    let base = median(&mut cpu[0].clone());
     for (name, v) in names.iter().zip(&mut cpu) {
-        v.sort_by(f64::total_cmp);
-        let m = v[v.len() / 2];
+        let Some(m) = median(v) else {
+            println!("{name:>8}: skipped (SWEEP_VARIANTS)");
+            continue;
+        };
+        let of_scalar = base.map_or("-".to_string(), |b| format!("{:.3}", m / b));
         println!(
-            "{name:>8}: {m:6.1} us/traj CPU ({:.2e}/min on 2 cores), {:.3} of scalar; \
+            "{name:>8}: {m:6.1} us/traj CPU ({:.2e}/min on 2 cores), {of_scalar} of scalar; \
              {:.1} ns per rhs eval all-in",
             2.0 * 60.0 * 1e6 / m,
-            m / base,
             m * 1e3 * n as f64 / evals as f64
         );
     }

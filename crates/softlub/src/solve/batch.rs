@@ -1,8 +1,7 @@
 //! Many runs of the asymptotic model at once: [`run_batch`] advances `L`
 //! of them in lock-step in the SIMD lanes of `lanes::Dop853Lanes`, each lane
 //! with its own step control and its own run driver (events, stops, shape,
-//! warnings),
-//! and gives the same runs as [`super::run`] does one by one.
+//! warnings), and gives the same runs as [`super::run`] does one by one.
 //!
 //! A lane is refilled with the next run as soon as its run ends. A run leaves
 //! the lanes for the scalar path ([`AutoStepper`] and the driver's own loop)

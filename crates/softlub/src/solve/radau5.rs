@@ -207,6 +207,11 @@ impl<T: Scalar, const N: usize> Lu<T, N> {
     /// Factor the leading `n x n` block of the matrix held in `self.a`
     /// (`n <= N`; the rest is ignored) in place; `false` if it is singular to
     /// working precision.
+    ///
+    /// Inlined, as is [`Lu::solve_leading`]: `n` is then a constant (the
+    /// Schur complement's `N / 2`, or `N`) and the loops unroll, 5-11 % of
+    /// a RADAU5 run's instructions (BENCHMARKS.md, "Where the capture's
+    /// evaluations go").
     #[inline(always)]
     fn factor_in_place(&mut self, n: usize) -> bool {
         let a = &mut self.a;
