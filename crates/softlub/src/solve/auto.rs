@@ -252,13 +252,17 @@ impl<const N: usize> AutoStepper<N> {
         }
         let mut d = match (&self.inner, self.resume_dop) {
             (Inner::Dop(d), _) => d.clone(),
-            (Inner::Radau(r), Some(h)) => {
-                Dop853::resume(r.t(), *r.y(), *r.f(), self.rtol, self.atol, h)
-            }
+            (Inner::Radau(r), Some(h)) => self.resumed_dop(r, h),
             (Inner::Radau(_), None) => return None,
         };
         d.counters = self.counters();
         Some((d, self.stiffness))
+    }
+
+    /// DOP853 resumed with the step `h` where RADAU5 `r` stands (after a
+    /// failed trial).
+    fn resumed_dop(&self, r: &Radau5<N>, h: f64) -> Dop853<N> {
+        Dop853::resume(r.t(), *r.y(), *r.f(), self.rtol, self.atol, h)
     }
 
     /// Current time.
@@ -380,7 +384,7 @@ impl<const N: usize> AutoStepper<N> {
             }
             Inner::Radau(r) => {
                 if let Some(h) = self.resume_dop.take() {
-                    let d = Dop853::resume(r.t(), *r.y(), *r.f(), self.rtol, self.atol, h);
+                    let d = self.resumed_dop(r, h);
                     self.retired = self.retired + r.counters;
                     self.inner = Inner::Dop(d);
                 }

@@ -824,9 +824,12 @@ impl<const N: usize> Radau5<N> {
         let mut h = self.h.min(h_max);
         let mut reject = false;
         loop {
-            match self.attempt_at(rhs, t_bound, h, &mut reject)? {
+            match self.attempt_at(rhs, t_bound, h, reject)? {
                 None => return Ok(()),
-                Some(h_next) => h = h_next,
+                Some(h_next) => {
+                    self.note_rejection(&mut reject);
+                    h = h_next;
+                }
             }
         }
     }
@@ -843,20 +846,24 @@ impl<const N: usize> Radau5<N> {
         t_bound: f64,
         h_max: f64,
     ) -> Result<bool> {
-        let mut reject = false;
         let h = self.h.min(h_max);
-        Ok(self.attempt_at(rhs, t_bound, h, &mut reject)?.is_none())
+        if self.attempt_at(rhs, t_bound, h, false)?.is_none() {
+            return Ok(true);
+        }
+        self.note_rejection(&mut false);
+        Ok(false)
     }
 
-    /// One attempt at the step `h`: `None` if accepted, or the step to try
-    /// next; `reject` records whether an attempt of this step was rejected.
+    /// One attempt at the step `h`: `None` if accepted, or else the step to
+    /// try next (the caller counts the rejection, [`Radau5::note_rejection`]);
+    /// `reject` says whether an attempt of this step was rejected before.
     #[inline(always)]
     fn attempt_at(
         &mut self,
         rhs: &mut (impl OdeRhs<N> + ?Sized),
         t_bound: f64,
         h: f64,
-        reject: &mut bool,
+        reject: bool,
     ) -> Result<Option<f64>> {
         let min_step = 10.0 * (self.t.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
         if h.is_nan() || h < min_step {
@@ -873,25 +880,15 @@ impl<const N: usize> Radau5<N> {
         }
         if self.lu_h != Some(h_try) && !self.decompose(h_try) {
             // Singular iteration matrix: shorten the step.
-            self.note_rejection(reject);
             return Ok(Some(h_try * DIVERGENCE_FACTOR));
         }
         let (z, newt) = match self.newton(rhs, h_try) {
             Newton::Converged(z, newt) => (z, newt),
-            Newton::Refused => {
-                self.note_rejection(reject);
-                return Ok(Some(h_try * DOMAIN_FACTOR));
-            }
-            Newton::Diverged => {
-                self.note_rejection(reject);
-                return Ok(Some(h_try * DIVERGENCE_FACTOR));
-            }
-            Newton::TooSlow(fac) => {
-                self.note_rejection(reject);
-                return Ok(Some(h_try * fac));
-            }
+            Newton::Refused => return Ok(Some(h_try * DOMAIN_FACTOR)),
+            Newton::Diverged => return Ok(Some(h_try * DIVERGENCE_FACTOR)),
+            Newton::TooSlow(fac) => return Ok(Some(h_try * fac)),
         };
-        let err = self.error_estimate(rhs, h_try, &z, *reject);
+        let err = self.error_estimate(rhs, h_try, &z, reject);
         // Step-size proposal (8.25), with the Newton iteration count.
         let nit = NIT as f64;
         let fac = SAFE.min(SAFE * (1.0 + 2.0 * nit) / (newt as f64 + 2.0 * nit));
@@ -902,7 +899,6 @@ impl<const N: usize> Radau5<N> {
             let mut f_new = [0.0; N];
             self.counters.rhs_evals += 1;
             if !rhs.eval(t_new, &y_new, &mut f_new) || f_new.iter().any(|v| !v.is_finite()) {
-                self.note_rejection(reject);
                 return Ok(Some(h_try * DOMAIN_FACTOR));
             }
             // Gustafsson's predictive controller.
@@ -933,7 +929,7 @@ impl<const N: usize> Radau5<N> {
             self.counters.steps += 1;
             self.jac_current = false;
             self.need_jac = self.theta > THET;
-            if *reject {
+            if reject {
                 h_new = h_new.min(h_try);
             }
             let qt = h_new / h_try;
@@ -951,7 +947,6 @@ impl<const N: usize> Radau5<N> {
             return Ok(None);
         }
         let h = if self.first { h_try * 0.1 } else { h_new };
-        self.note_rejection(reject);
         Ok(Some(h))
     }
 
